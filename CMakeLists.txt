@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(slider_dds VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Which components to configure. Default: all. Developers working on one component can
+# configure only it (and common/) with -DSLIDER_COMPONENTS=sim to keep builds short.
+set(SLIDER_ALL_COMPONENTS sim sliding_map frontier viewpoint topology planner perception ground_station)
+set(SLIDER_COMPONENTS "${SLIDER_ALL_COMPONENTS}" CACHE STRING "components to build (;-separated)")
+option(SLIDER_BUILD_TESTS "build tests" ON)
+option(SLIDER_BUILD_BENCH "build benchmarks" ON)
+# Cores only: skips IDL, the DDS layer and every node (fast, DDS-free builds of the algorithms).
+option(SLIDER_CORES_ONLY "build only the DDS-free cores and their tests" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SliderHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CycloneDDS 0.10 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(apriltag REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(Threads REQUIRED)
+if(SLIDER_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+if(SLIDER_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+if(NOT SLIDER_CORES_ONLY)
+  add_subdirectory(idl)
+endif()
+add_subdirectory(common)
+foreach(component IN LISTS SLIDER_COMPONENTS)
+  add_subdirectory(components/${component})
+endforeach()
+if(SLIDER_BUILD_TESTS AND NOT SLIDER_CORES_ONLY)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,38 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "slider/core/time.h"
+
+namespace slider::core {
+
+enum class ClockMode : std::uint8_t { kRealTime = 0, kScaled = 1, kLockstep = 2 };
+
+// sim/clock: the simulator's time.
+struct ClockTick {
+  TimeNs sim_time_ns = 0;
+  std::uint64_t step = 0;              // increments by one per tick
+  ClockMode mode = ClockMode::kRealTime;
+  double rate = 1.0;                   // real-time factor (scaled mode)
+  bool operator==(const ClockTick&) const = default;
+};
+
+struct TopicCount {
+  std::string topic;
+  std::uint64_t count = 0;
+  bool operator==(const TopicCount&) const = default;
+};
+
+// sim/lockstep: a participating component reports that it has handled everything it took
+// up to clock step `step`. written/taken are cumulative per topic; the simulator advances
+// when every sample written has been taken by every participant that reads its topic.
+struct LockstepAck {
+  std::string component;
+  std::uint64_t step = 0;
+  std::vector<TopicCount> written;
+  std::vector<TopicCount> taken;
+  bool operator==(const LockstepAck&) const = default;
+};
+
+}  // namespace slider::core

@@ -1,0 +1,4 @@
+add_subdirectory(core)
+if(NOT SLIDER_CORES_ONLY)
+  add_subdirectory(node)
+endif()

@@ -1,0 +1,1 @@
+# core of frontier (see components/frontier/README.md)

@@ -1,0 +1,1 @@
+# core of ground_station (see components/ground_station/README.md)

@@ -1,0 +1,1 @@
+# core of perception (see components/perception/README.md)

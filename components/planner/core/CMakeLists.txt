@@ -1,0 +1,1 @@
+# core of planner (see components/planner/README.md)

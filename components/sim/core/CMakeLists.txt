@@ -1,0 +1,1 @@
+# core of sim (see components/sim/README.md)

@@ -1,0 +1,1 @@
+# core of sliding_map (see components/sliding_map/README.md)

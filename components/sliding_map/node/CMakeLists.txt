@@ -1,0 +1,1 @@
+# node of sliding_map

@@ -1,0 +1,1 @@
+# core of topology (see components/topology/README.md)

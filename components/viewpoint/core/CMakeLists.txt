@@ -1,0 +1,1 @@
+# core of viewpoint (see components/viewpoint/README.md)
