@@ -20,13 +20,13 @@ struct ClockTick {
 
 struct TopicCount {
   std::string topic;
-  std::uint64_t count = 0;
+  std::uint32_t last_seq = 0;          // header.seq of the last sample written / taken (0 = none)
   bool operator==(const TopicCount&) const = default;
 };
 
 // sim/lockstep: a participating component reports that it has handled everything it took
-// up to clock step `step`. written/taken are cumulative per topic; the simulator advances
-// when every sample written has been taken by every participant that reads its topic.
+// up to clock step `step`, with the seq of the last sample written / taken per topic. The
+// simulator advances when every reader of a topic has taken the writer's last sample.
 struct LockstepAck {
   std::string component;
   std::uint64_t step = 0;
