@@ -1,0 +1,127 @@
+#pragma once
+// Two-state (occupied / unknown) ring-buffer grid with an inflated layer. This is the ONE
+// occupancy mechanism of the project: sliding_map owns one (and feeds it from hit counting),
+// every GridReplica owns one (and feeds it from map/update). Same code, same cells.
+//
+// Inflated layer: per cell the number of occupied cells inside the window whose centre lies
+// within inflation_radius_m of this cell's centre (a sphere kernel of offsets). Counting makes
+// removal exact. Only cells inside the window are counted: an occupied cell that leaves the
+// window stops inflating its neighbours (outside the window is unknown = free), and cells that
+// enter the window are given the counts of the occupied cells already inside.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "slider/map/sliding_index.h"
+
+namespace slider::map {
+
+struct RayHit {
+  Vec3i idx_g = Vec3i::Zero();   // the first occupied (or inflated) cell on the ray
+  double distance_m = 0.0;       // along the ray, from the origin to where it enters that cell
+  Vec3 point_w = Vec3::Zero();   // origin + dir * distance_m
+};
+
+struct GridMemory {
+  std::size_t occupancy_bytes = 0;  // occupied bit field
+  std::size_t inflation_bytes = 0;  // inflation counts + kernel
+  [[nodiscard]] std::size_t total() const { return occupancy_bytes + inflation_bytes; }
+};
+
+class OccupancyGrid {
+ public:
+  // Largest kernel (cells in the inflation sphere); radius <= ~2.4 m at 0.1 m resolution.
+  static constexpr std::size_t kMaxKernelCells = 65535;
+
+  // Throws std::invalid_argument naming the field (see SlidingIndex; inflation_radius_m
+  // finite, >= 0, kernel <= kMaxKernelCells).
+  OccupancyGrid(double resolution_m, const Vec3i& size_i, const Vec3i& center_g, double inflation_radius_m);
+
+  [[nodiscard]] const SlidingIndex& index() const { return index_; }
+  [[nodiscard]] double inflationRadius() const { return inflation_radius_m_; }
+  [[nodiscard]] std::size_t kernelCells() const { return kernel_cells_; }
+
+  [[nodiscard]] bool occupiedAt(const Vec3i& idx_g) const {
+    return index_.inWindow(idx_g) && bit(index_.address(idx_g));
+  }
+  [[nodiscard]] bool inflatedAt(const Vec3i& idx_g) const {
+    return index_.inWindow(idx_g) && countAt(index_.address(idx_g)) != 0;
+  }
+  // Inflation count of a cell (0 outside the window).
+  [[nodiscard]] std::uint32_t inflationCount(const Vec3i& idx_g) const {
+    return index_.inWindow(idx_g) ? countAt(index_.address(idx_g)) : 0U;
+  }
+
+  // Change one cell; true when its state changed. Cells outside the window are ignored.
+  bool setOccupied(const Vec3i& idx_g);
+  bool clearOccupied(const Vec3i& idx_g);
+
+  // Moves the window centre. Cells that leave are cleared (on_cleared is called with the
+  // global index of every occupied cell that left, before it is cleared); inflation counts of
+  // the remaining cells drop their contributions, entering cells get theirs.
+  void slideTo(const Vec3i& new_center_g, const std::function<void(const Vec3i&)>& on_cleared = {});
+  // Forgets everything (window centre unchanged).
+  void clear();
+  // Clears and re-centres.
+  void reset(const Vec3i& center_g);
+
+  [[nodiscard]] std::size_t occupiedCount() const { return occupied_count_; }
+  // Every occupied cell, sorted lexicographically (x, then y, then z).
+  [[nodiscard]] std::vector<Vec3i> occupiedCells() const;
+  // Every occupied cell whose cell touches box_w (metres), in no particular order.
+  template <class Fn>
+  void forEachOccupiedIn(const Aabb& box_w, Fn&& fn) const {
+    const IndexBox b = index_.boxToIndex(box_w);
+    if (b.empty()) return;
+    Vec3i i;
+    for (i.x() = b.min.x(); i.x() <= b.max.x(); ++i.x())
+      for (i.y() = b.min.y(); i.y() <= b.max.y(); ++i.y())
+        for (i.z() = b.min.z(); i.z() <= b.max.z(); ++i.z())
+          if (bit(index_.address(i))) fn(static_cast<const Vec3i&>(i));
+  }
+  [[nodiscard]] std::vector<Vec3i> occupiedIn(const Aabb& box_w) const;
+
+  // Line of sight from a to b (Amanatides-Woo 3D DDA): false when a cell on the segment other
+  // than the cell of b is occupied (inflated=true: inflated). Cells outside the window are
+  // unknown = free. Non-finite input: false.
+  [[nodiscard]] bool lineFree(const Vec3& a_w, const Vec3& b_w, bool inflated) const;
+  // First occupied (inflated=true: inflated) cell along origin + t * dir, t in [0, max_range_m]
+  // (dir need not be unit length). nullopt when none inside the window, or on bad input.
+  [[nodiscard]] std::optional<RayHit> raycast(const Vec3& origin_w, const Vec3& dir_w, double max_range_m,
+                                              bool inflated = false) const;
+  // Visits the cells of segment a->b (inside the window, in order, including b's cell) until
+  // fn(idx_g, t_enter in [0,1]) returns true. Returns true when stopped by fn.
+  bool traverse(const Vec3& a_w, const Vec3& b_w, const std::function<bool(const Vec3i&, double)>& fn) const;
+
+  [[nodiscard]] GridMemory memoryBytes() const;
+
+ private:
+  struct KernelRun { int dx, dy, dz_min, dz_max; };
+
+  [[nodiscard]] bool bit(std::size_t a) const { return ((bits_[a >> 6] >> (a & 63U)) & 1U) != 0; }
+  void setBit(std::size_t a) { bits_[a >> 6] |= (std::uint64_t{1} << (a & 63U)); }
+  void clearBit(std::size_t a) { bits_[a >> 6] &= ~(std::uint64_t{1} << (a & 63U)); }
+  [[nodiscard]] std::uint32_t countAt(std::size_t a) const { return wide_ ? counts16_[a] : counts8_[a]; }
+  // Adds delta (+1 / -1) to the count of every kernel cell around c that lies in `region`.
+  void inflate(const Vec3i& c, int delta, const IndexBox& region);
+  // Adds +1 to kernel cells around c that lie in new_win but not in old_win.
+  void inflateEntering(const Vec3i& c, const IndexBox& old_win, const IndexBox& new_win);
+  void clearBox(const IndexBox& b);
+  template <class Visit>
+  bool dda(const Vec3& a_w, const Vec3& b_w, Visit&& visit) const;
+
+  SlidingIndex index_;
+  double inflation_radius_m_ = 0.0;
+  std::vector<KernelRun> kernel_;
+  int kernel_radius_i_ = 0;
+  std::size_t kernel_cells_ = 1;
+  bool wide_ = false;                    // counts need 16 bits (kernel > 255 cells)
+  std::vector<std::uint64_t> bits_;      // occupied flags, one bit per slot
+  std::vector<std::uint8_t> counts8_;    // inflation counts (narrow kernel)
+  std::vector<std::uint16_t> counts16_;  // inflation counts (wide kernel)
+  std::size_t occupied_count_ = 0;
+};
+
+}  // namespace slider::map

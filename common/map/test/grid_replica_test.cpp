@@ -1,0 +1,146 @@
+#include "slider/map/grid_replica.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+namespace slider::map {
+namespace {
+
+core::MapUpdate base(std::uint32_t seq, bool keyframe) {
+  core::MapUpdate u;
+  u.seq = seq;
+  u.keyframe = keyframe;
+  u.resolution_m = 0.1;
+  u.window_size_i = Vec3i(21, 21, 11);
+  u.window_center_i = Vec3i(-3, 2, 0);
+  u.inflation_radius_m = 0.2;
+  return u;
+}
+void add(std::vector<std::int32_t>& v, const Vec3i& c) { v.insert(v.end(), {c.x(), c.y(), c.z()}); }
+
+TEST(GridReplica, EmptyBeforeKeyframeAndDeltaNeedsKeyframe) {
+  GridReplica r;
+  EXPECT_FALSE(r.hasMap());
+  EXPECT_FALSE(r.isOccupied(Vec3(0, 0, 0)));
+  EXPECT_TRUE(r.windowBounds().empty());
+  EXPECT_TRUE(r.lineFree(Vec3::Zero(), Vec3::Ones(), true));
+  auto d = base(5, false);
+  add(d.occupied_added, Vec3i(-3, 2, 0));
+  EXPECT_EQ(r.applyUpdate(d).status, UpdateStatus::kNeedsKeyframe);
+  EXPECT_FALSE(r.isOccupied(Vec3i(-3, 2, 0)));
+}
+
+TEST(GridReplica, KeyframeThenDeltasThenGap) {
+  GridReplica r;
+  auto k = base(10, true);
+  add(k.occupied_added, Vec3i(-3, 2, 0));
+  add(k.occupied_added, Vec3i(-13, 12, 5));  // corner of the window
+  ASSERT_TRUE(r.applyUpdate(k).ok());
+  EXPECT_TRUE(r.synced());
+  EXPECT_EQ(r.occupiedCount(), 2U);
+  EXPECT_TRUE(r.isOccupied(Vec3(-0.25, 0.25, 0.05)));
+  EXPECT_TRUE(r.isInflated(Vec3(-0.05, 0.25, 0.05)));  // 2 cells away
+  EXPECT_FALSE(r.isInflated(Vec3(0.05, 0.25, 0.05)));  // 3 cells away
+  // delta: slide by +2 in x (the corner cell x=-13 leaves), remove one, add one
+  auto d = base(11, false);
+  d.window_center_i = Vec3i(-1, 2, 0);
+  add(d.occupied_removed, Vec3i(-3, 2, 0));
+  add(d.occupied_added, Vec3i(9, 2, 0));
+  const auto res = r.applyUpdate(d);
+  ASSERT_TRUE(res.ok()) << res.reason;
+  EXPECT_TRUE(res.slid);
+  EXPECT_EQ(res.cells_added, 1U);
+  EXPECT_EQ(res.cells_removed, 1U);
+  EXPECT_FALSE(r.isOccupied(Vec3i(-13, 12, 5)));
+  EXPECT_FALSE(r.isOccupied(Vec3i(-3, 2, 0)));
+  EXPECT_TRUE(r.isOccupied(Vec3i(9, 2, 0)));
+  EXPECT_EQ(r.occupiedCount(), 1U);
+  // stale (duplicate) delta is ignored
+  EXPECT_EQ(r.applyUpdate(d).status, UpdateStatus::kStale);
+  EXPECT_EQ(r.occupiedCount(), 1U);
+  // gap: seq 13 after 11
+  auto g = base(13, false);
+  g.window_center_i = d.window_center_i;
+  add(g.occupied_added, Vec3i(0, 0, 0));
+  const auto gr = r.applyUpdate(g);
+  EXPECT_EQ(gr.status, UpdateStatus::kNeedsKeyframe);
+  EXPECT_FALSE(r.synced());
+  EXPECT_FALSE(r.isOccupied(Vec3i(0, 0, 0)));
+  // even the seq that would follow is refused until a keyframe arrives
+  auto next = base(14, false);
+  next.window_center_i = d.window_center_i;
+  EXPECT_EQ(r.applyUpdate(next).status, UpdateStatus::kNeedsKeyframe);
+  EXPECT_TRUE(r.isOccupied(Vec3i(9, 2, 0)));  // the last good state is still answered
+  auto k2 = base(15, true);
+  add(k2.occupied_added, Vec3i(1, 1, 1));
+  ASSERT_TRUE(r.applyUpdate(k2).ok());
+  EXPECT_TRUE(r.synced());
+  EXPECT_EQ(r.occupiedCells(), std::vector<Vec3i>{Vec3i(1, 1, 1)});
+  auto after = base(16, false);
+  EXPECT_TRUE(r.applyUpdate(after).ok());
+}
+
+TEST(GridReplica, SequenceWrapsAround) {
+  GridReplica r;
+  ASSERT_TRUE(r.applyUpdate(base(0xFFFFFFFFU, true)).ok());
+  EXPECT_TRUE(r.applyUpdate(base(0, false)).ok());
+  EXPECT_EQ(r.applyUpdate(base(0xFFFFFFFFU, false)).status, UpdateStatus::kStale);
+}
+
+TEST(GridReplica, MalformedUpdatesAreRejected) {
+  GridReplica r;
+  ASSERT_TRUE(r.applyUpdate(base(1, true)).ok());
+  auto nan_res = base(2, false);
+  nan_res.resolution_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(r.applyUpdate(nan_res).status, UpdateStatus::kInvalid);
+  auto nan_infl = base(2, true);
+  nan_infl.inflation_radius_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(r.applyUpdate(nan_infl).status, UpdateStatus::kInvalid);
+  auto even = base(2, true);
+  even.window_size_i = Vec3i(20, 21, 11);
+  EXPECT_EQ(r.applyUpdate(even).status, UpdateStatus::kInvalid);
+  auto len = base(2, false);
+  len.occupied_added = {1, 2};
+  EXPECT_EQ(r.applyUpdate(len).status, UpdateStatus::kInvalid);
+  auto outside = base(2, false);
+  add(outside.occupied_added, Vec3i(100, 0, 0));
+  EXPECT_EQ(r.applyUpdate(outside).status, UpdateStatus::kInvalid);
+  auto huge = base(2, true);
+  huge.window_size_i = Vec3i(4095, 4095, 4095);
+  EXPECT_EQ(r.applyUpdate(huge).status, UpdateStatus::kInvalid);
+  // nothing was applied; the next good delta still fits
+  EXPECT_TRUE(r.synced());
+  auto good = base(2, false);
+  add(good.occupied_added, Vec3i(-3, 2, 0));
+  EXPECT_TRUE(r.applyUpdate(good).ok());
+  EXPECT_TRUE(r.isOccupied(Vec3i(-3, 2, 0)));
+  // a delta that changes the layout means the source restarted: wait for a keyframe
+  auto layout = base(3, false);
+  layout.inflation_radius_m = 0.3;
+  EXPECT_EQ(r.applyUpdate(layout).status, UpdateStatus::kNeedsKeyframe);
+}
+
+TEST(GridReplica, RaycastAndBoxQueryOnReplica) {
+  GridReplica r;
+  auto k = base(1, true);
+  k.window_center_i = Vec3i::Zero();
+  add(k.occupied_added, Vec3i(5, 0, 0));
+  add(k.occupied_added, Vec3i(-4, -4, 2));
+  ASSERT_TRUE(r.applyUpdate(k).ok());
+  const auto hit = r.raycast(Vec3(0.05, 0.05, 0.05), Vec3(2, 0, 0), 3.0);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_EQ(hit->idx_g, Vec3i(5, 0, 0));
+  const auto hit_infl = r.raycast(Vec3(0.05, 0.05, 0.05), Vec3(2, 0, 0), 3.0, true);
+  ASSERT_TRUE(hit_infl.has_value());
+  EXPECT_EQ(hit_infl->idx_g, Vec3i(3, 0, 0));
+  EXPECT_FALSE(r.lineFree(Vec3(0.05, 0.05, 0.05), Vec3(0.95, 0.05, 0.05), false));
+  Aabb box;
+  box.min = Vec3(-0.5, -0.5, 0.0);
+  box.max = Vec3(-0.35, -0.35, 0.25);
+  EXPECT_EQ(r.occupiedIn(box), std::vector<Vec3i>{Vec3i(-4, -4, 2)});
+  EXPECT_GT(r.memoryBytes().total(), 0U);
+}
+
+}  // namespace
+}  // namespace slider::map
