@@ -73,8 +73,11 @@ struct TagDetection {
   int id = -1;
   int hamming = 0;                    // bits corrected
   double decision_margin = 0.0;       // libapriltag's decision margin (higher = more certain)
-  std::array<Eigen::Vector2d, 4> corners_px;  // libapriltag order (counter-clockwise in the image
-                                              // when the tag is seen from the front)
+  // Corners of the black square in libapriltag's order: tag-frame (-s, +s), (+s, +s),
+  // (+s, -s), (-s, -s) for half-size s, i.e. bottom-left, bottom-right, top-right, top-left of
+  // an upright tag seen from the front (counter-clockwise in the image).
+  std::array<Eigen::Vector2d, 4> corners_px{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                                            Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();
   std::optional<TagPose> pose;        // present when intrinsics were given and the fit was good
 };
