@@ -192,72 +192,15 @@ std::vector<Vec3i> OccupancyGrid::occupiedIn(const Aabb& box_w) const {
   return out;
 }
 
-template <class Visit>
-bool OccupancyGrid::dda(const Vec3& a_w, const Vec3& b_w, Visit&& visit) const {
-  if (!a_w.allFinite() || !b_w.allFinite()) return false;
-  const Vec3 d = b_w - a_w;
-  const Aabb wb = index_.bounds();
-  // Clip the segment to the window (outside is unknown = free: nothing to visit there).
-  double t0 = 0.0, t1 = 1.0;
-  for (int ax = 0; ax < 3; ++ax) {
-    if (std::abs(d[ax]) < 1e-12) {
-      if (a_w[ax] < wb.min[ax] || a_w[ax] >= wb.max[ax]) return false;
-      continue;
-    }
-    double ta = (wb.min[ax] - a_w[ax]) / d[ax];
-    double tb = (wb.max[ax] - a_w[ax]) / d[ax];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
-  if (t0 > t1) return false;
-  const double res = index_.resolution();
-  const IndexBox win = index_.window();
-  Vec3i cell = index_.toGlobal(a_w + t0 * d).cwiseMax(win.min).cwiseMin(win.max);
-  const Vec3i end_cell = index_.toGlobal(b_w);
-  Vec3i step;
-  Vec3 t_max, t_delta;
-  for (int ax = 0; ax < 3; ++ax) {
-    if (d[ax] > 0.0) {
-      step[ax] = 1;
-      t_max[ax] = ((cell[ax] + 1) * res - a_w[ax]) / d[ax];
-      t_delta[ax] = res / d[ax];
-    } else if (d[ax] < 0.0) {
-      step[ax] = -1;
-      t_max[ax] = (cell[ax] * res - a_w[ax]) / d[ax];
-      t_delta[ax] = -res / d[ax];
-    } else {
-      step[ax] = 0;
-      t_max[ax] = std::numeric_limits<double>::infinity();
-      t_delta[ax] = std::numeric_limits<double>::infinity();
-    }
-  }
-  double t_enter = t0;
-  const std::int64_t max_steps = static_cast<std::int64_t>(index_.size().sum()) + 8;
-  for (std::int64_t n = 0; n < max_steps; ++n) {
-    if (visit(static_cast<const Vec3i&>(cell), t_enter)) return true;
-    if (cell == end_cell) return false;
-    int m = 0;
-    if (t_max[1] < t_max[m]) m = 1;
-    if (t_max[2] < t_max[m]) m = 2;
-    if (t_max[m] > t1) return false;
-    t_enter = t_max[m];
-    cell[m] += step[m];
-    t_max[m] += t_delta[m];
-    if (!win.contains(cell)) return false;
-  }
-  return false;
-}
-
 bool OccupancyGrid::traverse(const Vec3& a_w, const Vec3& b_w,
                              const std::function<bool(const Vec3i&, double)>& fn) const {
-  return dda(a_w, b_w, [&](const Vec3i& c, double t) { return fn(c, t); });
+  return walk(a_w, b_w, [&](const Vec3i& c, double t) { return fn(c, t); });
 }
 
 bool OccupancyGrid::lineFree(const Vec3& a_w, const Vec3& b_w, bool inflated) const {
   if (!a_w.allFinite() || !b_w.allFinite()) return false;
   const Vec3i end_cell = index_.toGlobal(b_w);
-  const bool blocked = dda(a_w, b_w, [&](const Vec3i& c, double) {
+  const bool blocked = walk(a_w, b_w, [&](const Vec3i& c, double) {
     if (c == end_cell) return false;
     const std::size_t a = index_.address(c);
     return inflated ? countAt(a) != 0 : bit(a);
@@ -272,7 +215,7 @@ std::optional<RayHit> OccupancyGrid::raycast(const Vec3& origin_w, const Vec3& d
     return std::nullopt;
   const Vec3 u = dir_w / n;
   std::optional<RayHit> hit;
-  dda(origin_w, origin_w + u * max_range_m, [&](const Vec3i& c, double t) {
+  walk(origin_w, origin_w + u * max_range_m, [&](const Vec3i& c, double t) {
     const std::size_t a = index_.address(c);
     if (inflated ? countAt(a) == 0 : !bit(a)) return false;
     hit = RayHit{c, t * max_range_m, origin_w + u * (t * max_range_m)};

@@ -10,7 +10,10 @@
 // enter the window are given the counts of the occupied cells already inside.
 #include <cstddef>
 #include <cstdint>
+#include <algorithm>
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -95,6 +98,10 @@ class OccupancyGrid {
   // fn(idx_g, t_enter in [0,1]) returns true. Returns true when stopped by fn.
   bool traverse(const Vec3& a_w, const Vec3& b_w, const std::function<bool(const Vec3i&, double)>& fn) const;
 
+  // The same walk without std::function: visit(idx_g, t_enter) -> bool (true stops).
+  template <class Visit>
+  bool walk(const Vec3& a_w, const Vec3& b_w, Visit&& visit) const;
+
   [[nodiscard]] GridMemory memoryBytes() const;
 
  private:
@@ -109,8 +116,6 @@ class OccupancyGrid {
   // Adds +1 to kernel cells around c that lie in new_win but not in old_win.
   void inflateEntering(const Vec3i& c, const IndexBox& old_win, const IndexBox& new_win);
   void clearBox(const IndexBox& b);
-  template <class Visit>
-  bool dda(const Vec3& a_w, const Vec3& b_w, Visit&& visit) const;
 
   SlidingIndex index_;
   double inflation_radius_m_ = 0.0;
@@ -123,5 +128,62 @@ class OccupancyGrid {
   std::vector<std::uint16_t> counts16_;  // inflation counts (wide kernel)
   std::size_t occupied_count_ = 0;
 };
+
+template <class Visit>
+inline bool OccupancyGrid::walk(const Vec3& a_w, const Vec3& b_w, Visit&& visit) const {
+  if (!a_w.allFinite() || !b_w.allFinite()) return false;
+  const Vec3 d = b_w - a_w;
+  const Aabb wb = index_.bounds();
+  // Clip the segment to the window (outside is unknown = free: nothing to visit there).
+  double t0 = 0.0, t1 = 1.0;
+  for (int ax = 0; ax < 3; ++ax) {
+    if (std::abs(d[ax]) < 1e-12) {
+      if (a_w[ax] < wb.min[ax] || a_w[ax] >= wb.max[ax]) return false;
+      continue;
+    }
+    double ta = (wb.min[ax] - a_w[ax]) / d[ax];
+    double tb = (wb.max[ax] - a_w[ax]) / d[ax];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (t0 > t1) return false;
+  const double res = index_.resolution();
+  const IndexBox win = index_.window();
+  Vec3i cell = index_.toGlobal(a_w + t0 * d).cwiseMax(win.min).cwiseMin(win.max);
+  const Vec3i end_cell = index_.toGlobal(b_w);
+  Vec3i step;
+  Vec3 t_max, t_delta;
+  for (int ax = 0; ax < 3; ++ax) {
+    if (d[ax] > 0.0) {
+      step[ax] = 1;
+      t_max[ax] = ((cell[ax] + 1) * res - a_w[ax]) / d[ax];
+      t_delta[ax] = res / d[ax];
+    } else if (d[ax] < 0.0) {
+      step[ax] = -1;
+      t_max[ax] = (cell[ax] * res - a_w[ax]) / d[ax];
+      t_delta[ax] = -res / d[ax];
+    } else {
+      step[ax] = 0;
+      t_max[ax] = std::numeric_limits<double>::infinity();
+      t_delta[ax] = std::numeric_limits<double>::infinity();
+    }
+  }
+  double t_enter = t0;
+  const std::int64_t max_steps = static_cast<std::int64_t>(index_.size().sum()) + 8;
+  for (std::int64_t n = 0; n < max_steps; ++n) {
+    if (visit(static_cast<const Vec3i&>(cell), t_enter)) return true;
+    if (cell == end_cell) return false;
+    int m = 0;
+    if (t_max[1] < t_max[m]) m = 1;
+    if (t_max[2] < t_max[m]) m = 2;
+    if (t_max[m] > t1) return false;
+    t_enter = t_max[m];
+    cell[m] += step[m];
+    t_max[m] += t_delta[m];
+    if (!win.contains(cell)) return false;
+  }
+  return false;
+}
 
 }  // namespace slider::map
