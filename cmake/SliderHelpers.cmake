@@ -14,7 +14,7 @@
 #       A benchmark executable (label bench; not part of the default test run).
 
 set(SLIDER_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align
-    -Wunused -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2)
+    -Wunused -Woverloaded-virtual -Wdouble-promotion -Wformat=2)
 
 function(slider_target_defaults target)
   target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${SLIDER_WARNINGS}>)

@@ -1,0 +1,93 @@
+#pragma once
+// Typed, move-only reader over one topic of the table in slider/msg/topics.h. take() deep-
+// copies every valid sample out of the loan (the loan is returned before it returns) and
+// drops invalid ones (NaN, over-long or inconsistent sequences), counting them.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "slider/dds/participant.h"
+#include "slider/msg/convert.h"
+
+namespace slider::dds {
+
+class ReaderBase {
+ public:
+  virtual ~ReaderBase() = default;
+  // Takes all available samples, invokes the callback for each valid one; returns the number
+  // of valid samples handled.
+  virtual std::size_t dispatch() = 0;
+  [[nodiscard]] virtual dds_entity_t readCondition() const = 0;
+  [[nodiscard]] virtual const char* topicName() const = 0;
+  [[nodiscard]] std::uint64_t dropped() const { return dropped_; }
+  [[nodiscard]] std::uint64_t received() const { return received_; }
+  [[nodiscard]] const std::string& lastError() const { return last_error_; }
+
+ protected:
+  std::uint64_t dropped_ = 0;
+  std::uint64_t received_ = 0;
+  std::string last_error_;
+};
+
+template <class Topic>
+class Reader final : public ReaderBase {
+ public:
+  using Core = typename Topic::Core;
+  using Callback = std::function<void(Core&&)>;
+
+  Reader(Participant& p, Callback cb) : participant_(&p), cb_(std::move(cb)) {
+    dds_qos_t* qos = p.makeQos(Topic::kProfile, Topic::kDepth, false);
+    reader_ = Entity(check(dds_create_reader(p.handle(), p.topic(Topic::descriptor(), Topic::kName), qos, nullptr),
+                           std::string("create reader for ") + Topic::kName));
+    dds_delete_qos(qos);
+    // Level-triggered: stays true while unread samples exist (see TOOLCHAIN.md).
+    condition_ = Entity(check(dds_create_readcondition(reader_.get(), DDS_ANY_STATE), std::string("read condition for ") + Topic::kName));
+    p.noteReader(Topic::kName, Topic::kLockstepTracked);
+  }
+
+  std::size_t dispatch() override {
+    std::size_t handled = 0;
+    // One fixed buffer size per reader (Cyclone 0.10.2 loan sizing bug, TOOLCHAIN.md).
+    constexpr std::size_t kMax = 16;
+    void* samples[kMax] = {};
+    dds_sample_info_t infos[kMax];
+    for (;;) {
+      const dds_return_t n = dds_take(reader_.get(), samples, infos, kMax, kMax);
+      if (n < 0) throw DdsError(std::string("dds_take on ") + Topic::kName, n);
+      if (n == 0) break;
+      std::vector<Core> batch;
+      batch.reserve(static_cast<std::size_t>(n));
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;  // dispose/unregister notifications
+        const auto* idl = static_cast<const typename Topic::Idl*>(samples[i]);
+        ++received_;
+        participant_->noteTaken(Topic::kName, idl->header.seq, Topic::kLockstepTracked);
+        Core out;
+        std::string err = msg::fromIdl(*idl, out);
+        if (!err.empty()) {
+          ++dropped_;
+          last_error_ = std::string(Topic::kName) + ": " + err;
+          continue;
+        }
+        batch.push_back(std::move(out));
+      }
+      dds_return_loan(reader_.get(), samples, n);
+      for (auto& s : batch) {
+        cb_(std::move(s));
+        ++handled;
+      }
+      if (n < static_cast<dds_return_t>(kMax)) break;
+    }
+    return handled;
+  }
+  [[nodiscard]] dds_entity_t readCondition() const override { return condition_.get(); }
+  [[nodiscard]] const char* topicName() const override { return Topic::kName; }
+
+ private:
+  Participant* participant_;
+  Callback cb_;
+  Entity reader_;
+  Entity condition_;
+};
+
+}  // namespace slider::dds

@@ -1,0 +1,137 @@
+#include "process.h"
+
+#include <signal.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace slider::test {
+
+Process Process::spawn(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env,
+                       const std::string& log_file) {
+  if (argv.empty()) throw std::invalid_argument("spawn: empty argv");
+  std::string exe = argv[0];
+  if (exe.find('/') == std::string::npos) exe = binDir() + "/" + exe;
+  if (!std::filesystem::exists(exe)) throw std::runtime_error("spawn: no such executable " + exe);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    setpgid(0, 0);
+    const int fd = open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) { dup2(fd, 1); dup2(fd, 2); close(fd); }
+    for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
+    std::vector<char*> args;
+    args.push_back(const_cast<char*>(exe.c_str()));
+    for (std::size_t i = 1; i < argv.size(); ++i) args.push_back(const_cast<char*>(argv[i].c_str()));
+    args.push_back(nullptr);
+    execv(exe.c_str(), args.data());
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  Process p;
+  p.pid_ = pid;
+  p.log_ = log_file;
+  return p;
+}
+
+Process::Process(Process&& o) noexcept : pid_(o.pid_), status_(o.status_), reaped_(o.reaped_), log_(std::move(o.log_)) { o.pid_ = -1; }
+Process& Process::operator=(Process&& o) noexcept {
+  if (this != &o) {
+    this->~Process();
+    pid_ = o.pid_; status_ = o.status_; reaped_ = o.reaped_; log_ = std::move(o.log_);
+    o.pid_ = -1;
+  }
+  return *this;
+}
+
+Process::~Process() {
+  if (pid_ <= 0) return;
+  if (!reaped_) {
+    ::kill(-pid_, SIGKILL);
+    ::kill(pid_, SIGKILL);
+    waitpid(pid_, &status_, 0);
+    reaped_ = true;
+  }
+  pid_ = -1;
+}
+
+bool Process::running() {
+  if (pid_ <= 0 || reaped_) return false;
+  const pid_t r = waitpid(pid_, &status_, WNOHANG);
+  if (r == pid_) { reaped_ = true; return false; }
+  return true;
+}
+
+void Process::signal(int sig) {
+  if (pid_ > 0 && !reaped_) ::kill(pid_, sig);
+}
+
+int Process::wait(std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (running()) {
+    if (std::chrono::steady_clock::now() >= end) return -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (pid_ <= 0) return -1;
+  if (WIFEXITED(status_)) return WEXITSTATUS(status_);
+  if (WIFSIGNALED(status_)) return 128 + WTERMSIG(status_);
+  return -1;
+}
+
+std::string binDir() {
+  const char* d = std::getenv("SLIDER_BIN_DIR");
+  if (!d) throw std::runtime_error("SLIDER_BIN_DIR is not set (run the test through ctest)");
+  return d;
+}
+
+std::string sourceDir() {
+  const char* d = std::getenv("SLIDER_SOURCE_DIR");
+  if (!d) throw std::runtime_error("SLIDER_SOURCE_DIR is not set (run the test through ctest)");
+  return d;
+}
+
+std::uint32_t randomDomain() {
+  std::random_device rd;
+  std::mt19937 rng(rd() ^ static_cast<unsigned>(getpid()));
+  return 100 + rng() % 131;
+}
+
+std::map<std::string, std::string> ddsEnv(std::uint32_t domain) {
+  return {{"CYCLONEDDS_URI", "file://" + sourceDir() + "/config/dds/loopback.xml"},
+          {"SLIDER_DOMAIN", std::to_string(domain)},
+          {"SLIDER_CONFIG_DIR", sourceDir() + "/config"}};
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string tempDir(const std::string& prefix) {
+  std::string tmpl = (std::filesystem::temp_directory_path() / (prefix + "_XXXXXX")).string();
+  if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
+  return tmpl;
+}
+
+bool waitFor(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return pred();
+}
+
+}  // namespace slider::test
