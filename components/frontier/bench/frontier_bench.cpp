@@ -1,0 +1,291 @@
+// Frontier-detection benchmark (paper Table IV): per-scan time of F_local (history
+// inference, window-pruned M_obs) and F_global (global M_obs, no history) on the same scans
+// in the same run, plus memory per structure.
+//
+//   frontier_bench [--out DIR] [--scans N] [--record FILE] [--replay FILE] [--seed S]
+//
+// Default input: a synthetic forest-like flight (trees, boxes, walls, floor; 60 x 40 x 6 m),
+// MID360-like scans of ~20k points at 10 Hz, 2 m/s lawnmower path. --record writes those
+// scans to a scan log; --replay reads a recorded scan log (e.g. a simulator flight) instead.
+// The occupancy grid the detectors raycast on is built from the scans themselves (as the
+// sliding map would), with a 30 x 30 x 8 m window that follows the robot in 1 m steps.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "slider/frontier/frontier_detector.h"
+#include "slider/frontier/scan_log.h"
+#include "synthetic_world.h"
+
+namespace sf = slider::frontier;
+namespace sc = slider::core;
+using sc::Vec3;
+
+namespace {
+
+struct Args {
+  std::string out = "bench_results";
+  int scans = 300;
+  std::string record, replay;
+  std::uint32_t seed = 7;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto val = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument("missing value for " + k);
+      return argv[++i];
+    };
+    if (k == "--out") a.out = val();
+    else if (k == "--scans") a.scans = std::stoi(val());
+    else if (k == "--record") a.record = val();
+    else if (k == "--replay") a.replay = val();
+    else if (k == "--seed") a.seed = static_cast<std::uint32_t>(std::stoul(val()));
+    else if (k == "--help" || k == "-h") {
+      std::cout << "frontier_bench [--out DIR] [--scans N] [--record FILE] [--replay FILE] [--seed S]\n";
+      std::exit(0);
+    } else {
+      throw std::invalid_argument("unknown argument " + k);
+    }
+  }
+  if (a.scans <= 0) throw std::invalid_argument("--scans must be > 0");
+  return a;
+}
+
+double distToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (a + t * ab - p).head<2>().norm();
+}
+
+// The synthetic forest flight: scene + path + scans.
+std::vector<sf::ScanRecord> syntheticFlight(const Args& args, sc::Aabb& bounds) {
+  bounds = sc::Aabb{Vec3(-2, -2, -0.5), Vec3(62, 42, 6)};
+  sf::testing::SyntheticWorld world(bounds);
+  const std::vector<Vec3> wps = {Vec3(3, 3, 1.5),  Vec3(57, 3, 1.5),  Vec3(57, 13, 1.5), Vec3(3, 13, 1.5),
+                                 Vec3(3, 23, 1.5), Vec3(57, 23, 1.5), Vec3(57, 33, 1.5), Vec3(3, 33, 1.5)};
+  auto clear_of_path = [&](const Vec3& p, double margin) {
+    for (std::size_t i = 0; i + 1 < wps.size(); ++i)
+      if (distToSegment(p, wps[i], wps[i + 1]) < margin) return false;
+    return true;
+  };
+  std::mt19937 rng(args.seed);
+  std::uniform_real_distribution<double> ux(0, 60), uy(0, 40), ur(0.15, 0.5), u01(0, 1);
+  world.addBox(Vec3(-2, -2, -0.5), Vec3(62, 42, 0.0));  // floor
+  int trees = 0;
+  for (int tries = 0; trees < 170 && tries < 5000; ++tries) {
+    const Vec3 c(ux(rng), uy(rng), 0);
+    const double r = ur(rng);
+    if (!clear_of_path(c, r + 1.2)) continue;
+    world.addCylinder(c.x(), c.y(), r, 0.0, 3.0 + 2.5 * u01(rng));
+    ++trees;
+  }
+  for (int b = 0, tries = 0; b < 20 && tries < 2000; ++tries) {
+    const Vec3 c(ux(rng), uy(rng), 0);
+    const Vec3 half(0.4 + 1.2 * u01(rng), 0.4 + 1.2 * u01(rng), 0);
+    if (!clear_of_path(c, half.head<2>().norm() + 1.2)) continue;
+    world.addBox(Vec3(c.x() - half.x(), c.y() - half.y(), 0), Vec3(c.x() + half.x(), c.y() + half.y(), 0.5 + 2.5 * u01(rng)));
+    ++b;
+  }
+  world.addBox(Vec3(20, 39, 0), Vec3(40, 39.3, 4));  // walls
+  world.addBox(Vec3(-0.5, 10, 0), Vec3(-0.2, 30, 4));
+
+  // 2 m/s at 10 Hz: 0.2 m per scan; yaw along the path, with a small oscillation.
+  sf::testing::ScanPattern pat;
+  pat.columns = 500;
+  pat.rows = 44;
+  std::vector<sf::ScanRecord> out;
+  double s = 0;
+  std::size_t seg = 0;
+  Vec3 p = wps[0];
+  for (int k = 0; k < args.scans; ++k) {
+    const Vec3 dir = (wps[seg + 1] - wps[seg]).normalized();
+    const double yaw = std::atan2(dir.y(), dir.x()) + 0.3 * std::sin(0.05 * k);
+    sf::ScanRecord rec;
+    const sc::Pose body = sc::Pose::fromYaw(p, yaw);
+    pat.seed = args.seed * 100003u + static_cast<std::uint32_t>(k) + 1u;
+    rec.scan = sf::testing::generateScan(world, body, pat, static_cast<sc::TimeNs>(k) * 100'000'000, static_cast<std::uint32_t>(k));
+    rec.body_pose_w = body;
+    out.push_back(std::move(rec));
+    // advance 0.2 m along the path (wrap at the end)
+    double step = 0.2;
+    while (step > 0) {
+      const double left = (wps[seg + 1] - p).norm();
+      if (left > step) {
+        p += dir * step;
+        step = 0;
+      } else {
+        p = wps[seg + 1];
+        step -= left;
+        seg = (seg + 1) % (wps.size() - 1);
+      }
+    }
+    s += 0.2;
+  }
+  (void)s;
+  return out;
+}
+
+struct Summary {
+  double mean = 0, stddev = 0, p50 = 0, p95 = 0, max = 0;
+};
+Summary summarize(std::vector<double> v) {
+  Summary s;
+  if (v.empty()) return s;
+  for (double x : v) s.mean += x;
+  s.mean /= static_cast<double>(v.size());
+  for (double x : v) s.stddev += (x - s.mean) * (x - s.mean);
+  s.stddev = std::sqrt(s.stddev / static_cast<double>(v.size()));
+  std::sort(v.begin(), v.end());
+  auto pct = [&](double q) { return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5))]; };
+  s.p50 = pct(0.5);
+  s.p95 = pct(0.95);
+  s.max = v.back();
+  return s;
+}
+
+nlohmann::json toJson(const Summary& s) {
+  return {{"mean_ms", s.mean}, {"std_ms", s.stddev}, {"p50_ms", s.p50}, {"p95_ms", s.p95}, {"max_ms", s.max}};
+}
+nlohmann::json toJson(const sf::FrontierMemory& m) {
+  return {{"obs_map_bytes", m.obs_map_bytes},
+          {"hist_tree_bytes", m.hist_tree_bytes},
+          {"hist_orientation_bytes", m.hist_orientation_bytes},
+          {"env_total_bytes", m.envTotal()},
+          {"cluster_queue_bytes", m.cluster_queue_bytes}};
+}
+
+struct Run {
+  explicit Run(sf::FrontierMode mode) : det([&] {
+    sf::FrontierConfig c;
+    c.mode = mode;
+    return c;
+  }()) {}
+  sf::FrontierDetector det;
+  std::vector<double> ms;
+  sf::FrontierMemory peak;
+  double sum_updated = 0, sum_rem = 0, sum_hist = 0, sum_new = 0, sum_reset = 0, sum_raycasts = 0, sum_points = 0;
+  std::size_t deltas = 0, nonfinite = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Args args = parse(argc, argv);
+    std::vector<sf::ScanRecord> scans;
+    sc::Aabb bounds;
+    std::string source = "synthetic_forest";
+    if (!args.replay.empty()) {
+      sf::ScanLogReader reader(args.replay);
+      sf::ScanRecord rec;
+      while (static_cast<int>(scans.size()) < args.scans && reader.next(rec)) {
+        for (std::size_t i = 0; i < rec.scan.size(); ++i) {
+          const Vec3 p = rec.scan.point(i).cast<double>();
+          if (p.allFinite()) bounds.extend(p);
+        }
+        bounds.extend(rec.body_pose_w.position);
+        scans.push_back(rec);
+      }
+      if (scans.empty()) throw std::runtime_error("replay file holds no scans");
+      bounds.min.array() -= 1.0;
+      bounds.max.array() += 1.0;
+      source = args.replay;
+    } else {
+      scans = syntheticFlight(args, bounds);
+    }
+    if (!args.record.empty()) {
+      sf::ScanLogWriter w(args.record);
+      for (const auto& r : scans) w.write(r);
+      w.close();
+    }
+
+    // The grid the detectors query: built from the scans as they arrive.
+    sf::testing::SyntheticWorld grid(bounds);
+    const Vec3 window_size(30, 30, 8);
+    Run local(sf::FrontierMode::kLocalHistory), global(sf::FrontierMode::kGlobalMap);
+    std::size_t total_points = 0;
+    for (std::size_t k = 0; k < scans.size(); ++k) {
+      const auto& rec = scans[k];
+      total_points += rec.scan.size();
+      for (std::size_t i = 0; i < rec.scan.size(); ++i) {
+        const Vec3 p = rec.scan.point(i).cast<double>();
+        if (p.allFinite()) grid.markOccupied(p);
+      }
+      const Vec3 c = rec.body_pose_w.position.array().round().matrix();  // window moves in 1 m steps
+      grid.centerWindow(c, window_size);
+      for (Run* run : {&local, &global}) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const sf::FrontierUpdate up = run->det.processScan(rec.scan, grid);
+        const auto t1 = std::chrono::steady_clock::now();
+        run->ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        const auto& st = up.stats;
+        run->sum_points += static_cast<double>(st.input_points);
+        run->sum_updated += static_cast<double>(st.updated_voxels);
+        run->sum_rem += static_cast<double>(st.remaining_after_current);
+        run->sum_hist += static_cast<double>(st.inferred_by_history);
+        run->sum_new += static_cast<double>(st.new_frontiers);
+        run->sum_reset += static_cast<double>(st.reset_clusters);
+        run->sum_raycasts += static_cast<double>(st.history_raycasts);
+        run->nonfinite += st.dropped_nonfinite;
+        run->deltas += (!up.delta.changed.empty() || !up.delta.removed.empty()) ? 1 : 0;
+        const auto m = run->det.memory();
+        run->peak.obs_map_bytes = std::max(run->peak.obs_map_bytes, m.obs_map_bytes);
+        run->peak.hist_tree_bytes = std::max(run->peak.hist_tree_bytes, m.hist_tree_bytes);
+        run->peak.hist_orientation_bytes = std::max(run->peak.hist_orientation_bytes, m.hist_orientation_bytes);
+        run->peak.cluster_queue_bytes = std::max(run->peak.cluster_queue_bytes, m.cluster_queue_bytes);
+      }
+      (void)k;
+    }
+
+    const double n = static_cast<double>(scans.size());
+    nlohmann::json j;
+    j["benchmark"] = "frontier_detection";
+    j["source"] = source;
+    j["scans"] = scans.size();
+    j["mean_points_per_scan"] = static_cast<double>(total_points) / n;
+    j["window_m"] = {window_size.x(), window_size.y(), window_size.z()};
+    j["paper_forest_ms"] = {{"F_local", 4.80}, {"F_global", 7.29}};
+    for (Run* run : {&local, &global}) {
+      const bool is_local = run == &local;
+      nlohmann::json r;
+      r["per_scan"] = toJson(summarize(run->ms));
+      r["memory_final"] = toJson(run->det.memory());
+      r["memory_peak"] = toJson(run->peak);
+      r["clusters_final"] = run->det.clusterCount();
+      r["obs_map_voxels_final"] = run->det.observationMap().size();
+      r["history_poses"] = run->det.history().size();
+      r["mean_per_scan"] = {{"input_points", run->sum_points / n},
+                            {"updated_voxels", run->sum_updated / n},
+                            {"remaining_after_current", run->sum_rem / n},
+                            {"inferred_by_history", run->sum_hist / n},
+                            {"history_raycasts", run->sum_raycasts / n},
+                            {"new_frontiers", run->sum_new / n},
+                            {"reset_clusters", run->sum_reset / n}};
+      r["scans_with_delta"] = run->deltas;
+      j[is_local ? "F_local" : "F_global"] = r;
+    }
+    const double p50l = summarize(local.ms).p50, p50g = summarize(global.ms).p50;
+    j["speedup_p50_global_over_local"] = p50l > 0 ? p50g / p50l : 0.0;
+    std::filesystem::create_directories(args.out);
+    const std::string path = (std::filesystem::path(args.out) / "frontier_bench.json").string();
+    std::ofstream f(path);
+    f << j.dump(2) << "\n";
+    if (!f) throw std::runtime_error("cannot write " + path);
+    std::cout << j.dump(2) << "\nwritten to " << path << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "frontier_bench: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,793 @@
+#include "slider/frontier/frontier_detector.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <unordered_set>
+
+namespace slider::frontier {
+namespace {
+
+inline std::uint64_t mix64(std::uint64_t x) {  // splitmix64 finaliser
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ULL;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebULL;
+  x ^= x >> 31;
+  return x;
+}
+
+core::FrontierType toType(FrontierTier t) {
+  return t == FrontierTier::kCamera ? core::FrontierType::kCamera : core::FrontierType::kLidar;
+}
+
+core::Vec3 clusterVoxel(const core::FrontierCluster& fc, std::size_t i) {
+  return {fc.voxels_w[3 * i], fc.voxels_w[3 * i + 1], fc.voxels_w[3 * i + 2]};
+}
+core::Vec3 clusterNormal(const core::FrontierCluster& fc, std::size_t i) {
+  return {fc.normals_w[3 * i], fc.normals_w[3 * i + 1], fc.normals_w[3 * i + 2]};
+}
+
+}  // namespace
+
+FrontierDetector::FrontierDetector(const FrontierConfig& config)
+    : cfg_((config.validate(), config)),
+      spec_{config.voxel_size_m},
+      lidar_model_(config.lidar, 90.0),
+      camera_model_(config.camera, config.camera_max_incidence_deg),
+      hist_(config.history_min_dist_m, config.history_min_angle_deg) {}
+
+// ------------------------------------------------------------------------------------------
+// Frames
+
+FrontierDetector::SensorPoses FrontierDetector::posesFromLidar(const core::Pose& lidar_w) const {
+  return posesFromBody(lidar_w * cfg_.lidar_in_body.inverse());
+}
+
+FrontierDetector::SensorPoses FrontierDetector::posesFromBody(const core::Pose& body_w) const {
+  return SensorPoses{body_w, body_w * cfg_.lidar_in_body, body_w * cfg_.camera_in_body};
+}
+
+FrontierTier FrontierDetector::tierOf(const ObsVoxel& v) {
+  if (v.lidar != Quality::kGood) return FrontierTier::kLidar;
+  if (v.camera != Quality::kGood) return FrontierTier::kCamera;
+  return FrontierTier::kNone;
+}
+
+// ------------------------------------------------------------------------------------------
+// Main entry
+
+FrontierUpdate FrontierDetector::processScan(const core::LidarScan& scan, const core::OccupancyQuery& grid) {
+  FrontierUpdate out;
+  FrontierStats& st = out.stats;
+  st.input_points = scan.size();
+  out.delta.stamp_ns = scan.stamp_ns;
+  out.delta.seq = seq_++;
+
+  const core::Pose& sp = scan.sensor_pose_w;
+  if (!sp.position.allFinite() || !sp.orientation.coeffs().allFinite() || sp.orientation.norm() < 1e-6) {
+    st.rejected = true;
+    st.reject_reason = "sensor pose is not finite";
+    out.delta.version = version_;
+    out.delta.total_clusters = static_cast<std::uint32_t>(clusters_.size());
+    return out;
+  }
+  if (scan.xyz_w.size() % 3 != 0) {
+    st.rejected = true;
+    st.reject_reason = "xyz_w length is not a multiple of 3";
+    out.delta.version = version_;
+    out.delta.total_clusters = static_cast<std::uint32_t>(clusters_.size());
+    return out;
+  }
+  core::Pose lidar_w{sp.position, sp.orientation.normalized()};
+  const SensorPoses cur = posesFromLidar(lidar_w);
+
+  const core::Aabb window = grid.windowBounds();
+  if (cfg_.mode == FrontierMode::kLocalHistory) {
+    if (!last_window_ || !(*last_window_ == window)) {
+      st.pruned_voxels = obs_.prune(window, spec_);
+      last_window_ = window;
+    }
+  }
+  changed_ids_.clear();
+  removed_ids_.clear();
+  to_remove_.clear();
+  frt_.clear();
+  box_.clear();
+
+  // Lines 1-8.
+  ObtainUpdatedPoints(scan, window, st);
+  UpdateObservationbyCur(cur, st);
+  for (const std::size_t i : rem_) {
+    ObsVoxel* v = upd_[i].obs;
+    const bool had_l = v->lidar == Quality::kGood, had_c = v->camera == Quality::kGood;
+    if (SearchLocalHistory(upd_[i].center, *v, nbr_scratch_)) {
+      UpdateObservationbyHis(upd_[i].center, *v, nbr_scratch_, grid, st);
+    }
+    v->hist_checked = static_cast<std::uint32_t>(hist_.size());
+    if ((!had_l && v->lidar == Quality::kGood) || (!had_c && v->camera == Quality::kGood)) {
+      ++st.inferred_by_history;
+    }
+    if (!v->wellObserved()) {
+      MarkPtFrontier(*v);
+      ++st.marked_frontier;
+    }
+  }
+  RecheckNearbyClusters(cur, grid, st);  // extension, see FrontierConfig::recheck_nearby_clusters
+  // Lines 9-12.
+  const core::Aabb b_upd = ObtainUpdateFrontier(st);
+  removeVoxelsFromClusters(st);
+  ResetOldFrtCluster(b_upd, st);
+  ReCheckObservation(cur, grid, st);
+  ClusterFrt(st);
+
+  // Delta.
+  std::sort(changed_ids_.begin(), changed_ids_.end());
+  changed_ids_.erase(std::unique(changed_ids_.begin(), changed_ids_.end()), changed_ids_.end());
+  for (const std::uint32_t id : changed_ids_) {
+    auto it = clusters_.find(id);
+    if (it != clusters_.end()) out.delta.changed.push_back(it->second.fc);
+  }
+  std::sort(removed_ids_.begin(), removed_ids_.end());
+  removed_ids_.erase(std::unique(removed_ids_.begin(), removed_ids_.end()), removed_ids_.end());
+  for (const std::uint32_t id : removed_ids_) {
+    if (clusters_.count(id) == 0) out.delta.removed.push_back(id);
+  }
+  st.clusters_removed = out.delta.removed.size();
+  if (!out.delta.changed.empty() || !out.delta.removed.empty()) ++version_;
+  out.delta.version = version_;
+  out.delta.total_clusters = static_cast<std::uint32_t>(clusters_.size());
+  st.pending_voxels = pending_.size();
+
+  st.history_appended = hist_.maybeAppend(cur.body);
+  return out;
+}
+
+bool FrontierDetector::addHistoryPose(const core::Pose& body_pose_w) { return hist_.maybeAppend(body_pose_w); }
+
+// ------------------------------------------------------------------------------------------
+// Line 1: ObtainUpdatedPoints. Voxelise the scan (open-addressing table with per-voxel point
+// moments for the normals), skip voxels already well observed, collect P_upd and S_old.
+
+const FrontierDetector::ScanCell* FrontierDetector::findCell(VoxelKey key) const {
+  const std::size_t mask = cells_.size() - 1;
+  for (std::size_t h = mix64(key) & mask;; h = (h + 1) & mask) {
+    if (cell_gen_[h] != gen_) return nullptr;
+    if (cells_[h].key == key) return &cells_[h];
+  }
+}
+
+void FrontierDetector::ObtainUpdatedPoints(const core::LidarScan& scan, const core::Aabb& window, FrontierStats& st) {
+  const std::size_t n = scan.size();
+  std::size_t cap = 1024;
+  while (cap < 2 * n) cap <<= 1;
+  if (cells_.size() < cap) {
+    cells_.assign(cap, ScanCell{});
+    cell_gen_.assign(cap, 0);
+    gen_ = 0;
+  }
+  if (++gen_ == 0) {  // wrapped: clear generations
+    std::fill(cell_gen_.begin(), cell_gen_.end(), 0);
+    gen_ = 1;
+  }
+  const std::size_t mask = cells_.size() - 1;
+  cell_list_.clear();
+  const core::Vec3 sensor = scan.sensor_pose_w.position;
+  const double max_r2 = cfg_.max_range_m * cfg_.max_range_m;
+  const float* xyz = scan.xyz_w.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const core::Vec3 p(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    if (!p.allFinite()) {
+      ++st.dropped_nonfinite;
+      continue;
+    }
+    const double r2 = (p - sensor).squaredNorm();
+    if (r2 > max_r2) {
+      ++st.dropped_out_of_range;
+      continue;
+    }
+    if (!window.contains(p)) {
+      ++st.dropped_out_of_window;
+      continue;
+    }
+    const core::Vec3i idx = spec_.index(p);
+    if (!VoxelGridSpec::representable(idx)) {
+      ++st.dropped_out_of_window;
+      continue;
+    }
+    const VoxelKey key = VoxelGridSpec::pack(idx);
+    std::size_t h = mix64(key) & mask;
+    while (cell_gen_[h] == gen_ && cells_[h].key != key) h = (h + 1) & mask;
+    ScanCell& c = cells_[h];
+    if (cell_gen_[h] != gen_) {
+      cell_gen_[h] = gen_;
+      c = ScanCell{key, 0, std::numeric_limits<float>::infinity(), {0, 0, 0}, {0, 0, 0, 0, 0, 0}};
+      cell_list_.push_back(static_cast<std::uint32_t>(h));
+    }
+    const core::Vec3 d = p - spec_.center(idx);
+    ++c.count;
+    c.min_range = std::min(c.min_range, static_cast<float>(std::sqrt(r2)));
+    c.s[0] += d.x(); c.s[1] += d.y(); c.s[2] += d.z();
+    c.ss[0] += d.x() * d.x(); c.ss[1] += d.x() * d.y(); c.ss[2] += d.x() * d.z();
+    c.ss[3] += d.y() * d.y(); c.ss[4] += d.y() * d.z(); c.ss[5] += d.z() * d.z();
+  }
+
+  upd_.clear();
+  upd_old_.clear();
+  st.scan_voxels = cell_list_.size();
+  const int refine_until = 3 * cfg_.normal_min_points;
+  for (const std::uint32_t h : cell_list_) {
+    const ScanCell& c = cells_[h];
+    auto [v, inserted] = obs_.emplace(c.key);
+    if (!inserted && v->wellObserved()) {
+      ++st.skipped_well_observed;
+      continue;
+    }
+    const ScanVoxel sv{c.key, v, spec_.center(c.key), static_cast<double>(c.min_range), static_cast<int>(c.count)};
+    if (inserted) {
+      // A voxel re-entering the window may already be held by L_clu or the pending pool.
+      if (auto it = owner_.find(c.key); it != owner_.end()) {
+        const Cluster& cl = clusters_.at(it->second);
+        v->recorded = cl.fc.type == core::FrontierType::kCamera ? FrontierTier::kCamera : FrontierTier::kLidar;
+      } else if (auto pit = pending_.find(c.key); pit != pending_.end()) {
+        v->recorded = pit->second.tier;
+      }
+    }
+    if (inserted || v->normal_support < refine_until) estimateNormal(sv, sensor, *v);
+    upd_.push_back(sv);
+    upd_old_.push_back(inserted ? 0 : 1);
+    if (!inserted) ++st.old_voxels;
+  }
+  st.updated_voxels = upd_.size();
+}
+
+void FrontierDetector::estimateNormal(const ScanVoxel& sv, const core::Vec3& sensor_pos, ObsVoxel& v) const {
+  // PCA over the scan points of the 3x3x3 voxel neighbourhood, moments shifted to this
+  // voxel's centre; the eigenvector of the smallest eigenvalue, oriented towards the sensor.
+  const core::Vec3i idx = VoxelGridSpec::unpack(sv.key);
+  double n = 0;
+  core::Vec3 s = core::Vec3::Zero();
+  Eigen::Matrix3d ss = Eigen::Matrix3d::Zero();
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        const ScanCell* c = findCell(VoxelGridSpec::pack(idx + core::Vec3i(dx, dy, dz)));
+        if (c == nullptr) continue;
+        const core::Vec3 o = core::Vec3(dx, dy, dz) * spec_.size_m;
+        const core::Vec3 cs(c->s[0], c->s[1], c->s[2]);
+        Eigen::Matrix3d css;
+        css << c->ss[0], c->ss[1], c->ss[2], c->ss[1], c->ss[3], c->ss[4], c->ss[2], c->ss[4], c->ss[5];
+        const double cn = c->count;
+        // sum (d + o)(d + o)^T = css + o cs^T + cs o^T + n o o^T
+        ss += css + o * cs.transpose() + cs * o.transpose() + cn * o * o.transpose();
+        s += cs + cn * o;
+        n += cn;
+      }
+    }
+  }
+  const core::Vec3 to_sensor = (sensor_pos - sv.center).normalized();
+  const int support = static_cast<int>(n);
+  if (support < cfg_.normal_min_points) {
+    if (v.normal_support == 0) v.normal = to_sensor.cast<float>();  // fallback: face the sensor
+    return;
+  }
+  if (support <= v.normal_support) return;
+  const core::Vec3 mean = s / n;
+  const Eigen::Matrix3d cov = ss / n - mean * mean.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(cov);
+  core::Vec3 normal = es.eigenvectors().col(0);
+  if (!normal.allFinite() || normal.norm() < 0.5) return;
+  normal.normalize();
+  if (normal.dot(to_sensor) < 0) normal = -normal;
+  v.normal = normal.cast<float>();
+  v.normal_support = static_cast<std::uint8_t>(std::min(support, 255));
+}
+
+// ------------------------------------------------------------------------------------------
+// Line 2: UpdateObservationbyCur. The scan itself proves visibility: no raycast.
+
+void FrontierDetector::UpdateObservationbyCur(const SensorPoses& cur, FrontierStats& st) {
+  rem_.clear();
+  const double r_lidar = cfg_.lidar.good_range_m;
+  for (std::size_t i = 0; i < upd_.size(); ++i) {
+    const ScanVoxel& sv = upd_[i];
+    ObsVoxel& v = *sv.obs;
+    // LiDAR: the point was measured, so it is in the LiDAR's FoV and visible; only the range
+    // decides (the nearest return inside the voxel).
+    v.lidar_dist_m = std::min(v.lidar_dist_m, static_cast<float>(sv.min_range));
+    if (sv.min_range <= r_lidar) v.lidar = Quality::kGood;
+    // Camera: FoV + range at the current camera pose, and the facing constraint.
+    double d_cam = 0;
+    const bool in_fov = camera_model_.inFovAndRange(cur.camera, sv.center, &d_cam);
+    const core::Vec3 n = v.normal.cast<double>();
+    if (in_fov && camera_model_.facing(cur.camera.position, sv.center, n)) {
+      v.camera = Quality::kGood;
+      v.camera_dist_m = std::min(v.camera_dist_m, static_cast<float>(d_cam));
+    }
+    if (!v.wellObserved()) rem_.push_back(i);
+  }
+  st.remaining_after_current = rem_.size();
+}
+
+// ------------------------------------------------------------------------------------------
+// Lines 3-8: history inference.
+
+bool FrontierDetector::SearchLocalHistory(const core::Vec3& p_w, const ObsVoxel& v,
+                                          std::vector<std::uint32_t>& out) const {
+  out.clear();
+  if (cfg_.mode == FrontierMode::kGlobalMap) return false;  // F_global keeps everything in M_obs
+  const std::size_t n = hist_.size();
+  if (v.hist_checked >= n) return false;
+  const double offset = std::max(cfg_.lidar_in_body.position.norm(), cfg_.camera_in_body.position.norm());
+  const double r = (v.lidar != Quality::kGood ? cfg_.lidar.good_range_m : cfg_.camera.good_range_m) + offset;
+  const std::size_t fresh = n - v.hist_checked;
+  if (fresh <= 64) {
+    // Only the poses appended since this voxel's last check: scan them directly.
+    std::vector<std::pair<double, std::uint32_t>> cand;
+    for (std::uint32_t i = v.hist_checked; i < n; ++i) {
+      const double d2 = (hist_.position(i) - p_w).squaredNorm();
+      if (d2 <= r * r) cand.emplace_back(d2, i);
+    }
+    std::sort(cand.begin(), cand.end());
+    for (const auto& c : cand) out.push_back(c.second);
+  } else {
+    hist_.radiusSearch(p_w, r, out);  // nearest first
+    if (v.hist_checked > 0) {
+      out.erase(std::remove_if(out.begin(), out.end(), [&](std::uint32_t i) { return i < v.hist_checked; }),
+                out.end());
+    }
+  }
+  return !out.empty();
+}
+
+bool FrontierDetector::UpdateObservationbyHis(const core::Vec3& p_w, ObsVoxel& v,
+                                              const std::vector<std::uint32_t>& nbr,
+                                              const core::OccupancyQuery& grid, FrontierStats& st) const {
+  const core::Vec3 n = v.normal.cast<double>();
+  int raycasts = 0;
+  bool improved = false;
+  auto visible = [&](const core::Vec3& sensor_pos) {
+    const core::Vec3 to_s = sensor_pos - p_w;
+    const double len = to_s.norm();
+    const core::Vec3 end = len > cfg_.occlusion_backoff_m ? core::Vec3(p_w + to_s * (cfg_.occlusion_backoff_m / len))
+                                                          : sensor_pos;
+    ++raycasts;
+    ++st.history_raycasts;
+    return grid.lineFree(sensor_pos, end, false);
+  };
+  for (const std::uint32_t idx : nbr) {
+    const bool need_l = v.lidar != Quality::kGood, need_c = v.camera != Quality::kGood;
+    if (!need_l && !need_c) break;
+    if (raycasts >= cfg_.max_history_raycasts) break;
+    ++st.history_candidates;
+    const SensorPoses ps = posesFromBody(hist_.pose(idx));
+    double d_l = 0, d_c = 0;
+    const bool ok_l = need_l && lidar_model_.inFovAndRange(ps.lidar, p_w, &d_l) &&
+                      lidar_model_.facing(ps.lidar.position, p_w, n);
+    const bool ok_c = need_c && camera_model_.inFovAndRange(ps.camera, p_w, &d_c) &&
+                      camera_model_.facing(ps.camera.position, p_w, n);
+    if (!ok_l && !ok_c) continue;
+    const bool same_origin = (ps.lidar.position - ps.camera.position).squaredNorm() < 1e-12;
+    if (same_origin) {
+      if (!visible(ps.lidar.position)) continue;
+      if (ok_l) { v.lidar = Quality::kGood; v.lidar_dist_m = std::min(v.lidar_dist_m, static_cast<float>(d_l)); }
+      if (ok_c) { v.camera = Quality::kGood; v.camera_dist_m = std::min(v.camera_dist_m, static_cast<float>(d_c)); }
+      improved = true;
+    } else {
+      if (ok_l && visible(ps.lidar.position)) {
+        v.lidar = Quality::kGood;
+        v.lidar_dist_m = std::min(v.lidar_dist_m, static_cast<float>(d_l));
+        improved = true;
+      }
+      if (ok_c && raycasts < cfg_.max_history_raycasts && visible(ps.camera.position)) {
+        v.camera = Quality::kGood;
+        v.camera_dist_m = std::min(v.camera_dist_m, static_cast<float>(d_c));
+        improved = true;
+      }
+    }
+  }
+  return improved;
+}
+
+void FrontierDetector::MarkPtFrontier(ObsVoxel& v) {
+  if (v.lidar != Quality::kGood) v.lidar = Quality::kFrontier;
+  if (v.camera != Quality::kGood) v.camera = Quality::kFrontier;
+}
+
+void FrontierDetector::evaluateHistory(VoxelKey key, ObsVoxel& v, const core::OccupancyQuery& grid,
+                                       FrontierStats& st) {
+  const core::Vec3 c = spec_.center(key);
+  if (SearchLocalHistory(c, v, nbr_scratch_)) UpdateObservationbyHis(c, v, nbr_scratch_, grid, st);
+  v.hist_checked = static_cast<std::uint32_t>(hist_.size());
+}
+
+// ------------------------------------------------------------------------------------------
+// Line 9: ObtainUpdateFrontier. New frontier voxels (tier changed into a frontier tier) and
+// their AABB; clustered voxels that are now good or changed tier are scheduled for removal.
+
+core::Aabb FrontierDetector::ObtainUpdateFrontier(FrontierStats& st) {
+  core::Aabb b_upd;
+  for (std::size_t i = 0; i < upd_.size() + nearby_changed_.size(); ++i) {
+    const ScanVoxel& sv = i < upd_.size() ? upd_[i] : nearby_changed_[i - upd_.size()];
+    ObsVoxel& v = *sv.obs;
+    const FrontierTier tier = tierOf(v);
+    if (tier == v.recorded) continue;
+    if (v.recorded != FrontierTier::kNone) {
+      if (auto it = owner_.find(sv.key); it != owner_.end()) {
+        to_remove_[it->second].push_back(sv.key);
+      } else {
+        pending_.erase(sv.key);
+      }
+      ++st.resolved_frontiers;
+    }
+    v.recorded = tier;
+    if (tier != FrontierTier::kNone) {
+      frt_.push_back(FrtVoxel{sv.key, sv.center, v.normal.cast<double>(), tier});
+      b_upd.extend(sv.center);
+    }
+  }
+  st.new_frontiers = frt_.size();
+  return b_upd;
+}
+
+void FrontierDetector::removeVoxelsFromClusters(FrontierStats& st) {
+  for (auto& [id, keys] : to_remove_) {
+    auto it = clusters_.find(id);
+    if (it == clusters_.end()) continue;
+    Cluster& c = it->second;
+    std::unordered_set<VoxelKey> gone(keys.begin(), keys.end());
+    Cluster kept;
+    kept.fc.id = c.fc.id;
+    kept.fc.type = c.fc.type;
+    for (std::size_t i = 0; i < c.keys.size(); ++i) {
+      if (gone.count(c.keys[i]) != 0) {
+        owner_.erase(c.keys[i]);
+        continue;
+      }
+      kept.keys.push_back(c.keys[i]);
+      for (int k = 0; k < 3; ++k) {
+        kept.fc.voxels_w.push_back(c.fc.voxels_w[3 * i + k]);
+        kept.fc.normals_w.push_back(c.fc.normals_w[3 * i + k]);
+      }
+    }
+    if (static_cast<int>(kept.keys.size()) < cfg_.min_cluster_voxels) {
+      c = std::move(kept);
+      eraseCluster(id, true);
+    } else {
+      rebuildClusterSummary(kept);
+      c = std::move(kept);
+      changed_ids_.push_back(id);
+      ++st.clusters_modified;
+    }
+  }
+}
+
+void FrontierDetector::eraseCluster(std::uint32_t id, bool to_pending) {
+  auto it = clusters_.find(id);
+  if (it == clusters_.end()) return;
+  const Cluster& c = it->second;
+  const FrontierTier tier = c.fc.type == core::FrontierType::kCamera ? FrontierTier::kCamera : FrontierTier::kLidar;
+  for (std::size_t i = 0; i < c.keys.size(); ++i) {
+    owner_.erase(c.keys[i]);
+    if (to_pending) pending_[c.keys[i]] = Pending{clusterNormal(c.fc, i).cast<float>(), tier};
+  }
+  clusters_.erase(it);
+  removed_ids_.push_back(id);
+}
+
+// ------------------------------------------------------------------------------------------
+// Line 10: ResetOldFrtCluster. Clusters whose AABB intersects B_upd (grown by the clustering
+// neighbourhood so that adjacent new voxels can merge) are reset; their voxels still in the
+// frontier state form P_box. Pending voxels inside the box join P_box as well.
+
+void FrontierDetector::ResetOldFrtCluster(const core::Aabb& b_upd, FrontierStats& st) {
+  if (b_upd.empty()) return;
+  core::Aabb box = b_upd;
+  box.min.array() -= cfg_.cluster_neighbor_radius_m;
+  box.max.array() += cfg_.cluster_neighbor_radius_m;
+  std::vector<std::uint32_t> reset;
+  for (const auto& [id, c] : clusters_) {
+    if (c.fc.box_w.intersects(box)) reset.push_back(id);
+  }
+  for (const std::uint32_t id : reset) {
+    const Cluster& c = clusters_.at(id);
+    const FrontierTier tier = c.fc.type == core::FrontierType::kCamera ? FrontierTier::kCamera : FrontierTier::kLidar;
+    for (std::size_t i = 0; i < c.keys.size(); ++i) {
+      const ObsVoxel* v = obs_.find(c.keys[i]);
+      if (v != nullptr && v->recorded != tier) continue;  // already re-tiered in this scan
+      box_.push_back(FrtVoxel{c.keys[i], clusterVoxel(c.fc, i), clusterNormal(c.fc, i), tier});
+    }
+    eraseCluster(id, false);
+    ++st.reset_clusters;
+  }
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    const core::Vec3 ctr = spec_.center(it->first);
+    if (box.contains(ctr)) {
+      box_.push_back(FrtVoxel{it->first, ctr, it->second.normal.cast<double>(), it->second.tier});
+      it = pending_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  st.box_voxels = box_.size();
+}
+
+// ------------------------------------------------------------------------------------------
+// Line 11: ReCheckObservation. P_box voxels near the robot (and in M_obs, i.e. in the window)
+// are re-evaluated: against the current pose with a raycast (they are not in this scan, so
+// nothing proves visibility) and against history poses added since their last check.
+
+bool FrontierDetector::surfaceInGrid(const core::Vec3& c, const core::OccupancyQuery& grid) const {
+  if (grid.isOccupied(c)) return true;
+  const double q = 0.25 * spec_.size_m;
+  for (int i = 0; i < 8; ++i) {
+    const core::Vec3 o((i & 1) ? q : -q, (i & 2) ? q : -q, (i & 4) ? q : -q);
+    if (grid.isOccupied(c + o)) return true;
+  }
+  return false;
+}
+
+bool FrontierDetector::evaluateCurrentWithRaycast(const SensorPoses& cur, const core::Vec3& c, ObsVoxel& v,
+                                                  const core::OccupancyQuery& grid) const {
+  const core::Vec3 n = v.normal.cast<double>();
+  double d_l = 0, d_c = 0;
+  const bool ok_l = v.lidar != Quality::kGood && lidar_model_.inFovAndRange(cur.lidar, c, &d_l) &&
+                    lidar_model_.facing(cur.lidar.position, c, n);
+  const bool ok_c = v.camera != Quality::kGood && camera_model_.inFovAndRange(cur.camera, c, &d_c) &&
+                    camera_model_.facing(cur.camera.position, c, n);
+  if ((!ok_l && !ok_c) || !surfaceInGrid(c, grid)) return false;
+  auto visible = [&](const core::Vec3& s) {
+    const core::Vec3 to_s = s - c;
+    const double len = to_s.norm();
+    const core::Vec3 end = len > cfg_.occlusion_backoff_m ? core::Vec3(c + to_s * (cfg_.occlusion_backoff_m / len)) : s;
+    return grid.lineFree(s, end, false);
+  };
+  bool improved = false;
+  if (ok_l && visible(cur.lidar.position)) {
+    v.lidar = Quality::kGood;
+    v.lidar_dist_m = std::min(v.lidar_dist_m, static_cast<float>(d_l));
+    improved = true;
+  }
+  const bool same_origin = (cur.lidar.position - cur.camera.position).squaredNorm() < 1e-12;
+  if (ok_c && ((same_origin && ok_l) ? improved : visible(cur.camera.position))) {
+    v.camera = Quality::kGood;
+    v.camera_dist_m = std::min(v.camera_dist_m, static_cast<float>(d_c));
+    improved = true;
+  }
+  return improved;
+}
+
+// Extension (FrontierConfig::recheck_nearby_clusters): in-place re-check of clusters within
+// good range of the robot, against the current pose with a raycast. Changed voxels go through
+// ObtainUpdateFrontier like scan voxels (cluster shrinks; a tier change re-clusters the voxel).
+void FrontierDetector::RecheckNearbyClusters(const SensorPoses& cur, const core::OccupancyQuery& grid,
+                                             FrontierStats& st) {
+  nearby_changed_.clear();
+  if (!cfg_.recheck_nearby_clusters || clusters_.empty()) return;
+  if (last_nearby_check_) {
+    const double d = (last_nearby_check_->position - cur.body.position).norm();
+    const double a = last_nearby_check_->orientation.angularDistance(cur.body.orientation);
+    if (d < cfg_.history_min_dist_m && a < cfg_.history_min_angle_deg * M_PI / 180.0) return;
+  }
+  last_nearby_check_ = cur.body;
+  for (const auto& [id, c] : clusters_) {
+    const bool cam = c.fc.type == core::FrontierType::kCamera;
+    const core::Vec3& s = cam ? cur.camera.position : cur.lidar.position;
+    const double r = cam ? cfg_.camera.good_range_m : cfg_.lidar.good_range_m;
+    const core::Vec3 nearest = s.cwiseMax(c.fc.box_w.min).cwiseMin(c.fc.box_w.max);
+    if ((nearest - s).squaredNorm() > r * r) continue;
+    for (std::size_t i = 0; i < c.keys.size(); ++i) {
+      ObsVoxel* v = obs_.find(c.keys[i]);
+      if (v == nullptr) continue;  // outside the window: nothing to raycast against
+      const core::Vec3 ctr = clusterVoxel(c.fc, i);
+      if ((ctr - s).squaredNorm() > r * r) continue;
+      ++st.nearby_rechecked;
+      if (evaluateCurrentWithRaycast(cur, ctr, *v, grid)) {
+        nearby_changed_.push_back(ScanVoxel{c.keys[i], v, ctr, 0.0, 0});
+        ++st.nearby_resolved;
+      }
+    }
+  }
+}
+
+void FrontierDetector::ReCheckObservation(const SensorPoses& cur, const core::OccupancyQuery& grid,
+                                          FrontierStats& st) {
+  const double r2 = cfg_.recheck_radius_m * cfg_.recheck_radius_m;
+  for (FrtVoxel& b : box_) {
+    ObsVoxel* v = obs_.find(b.key);
+    if (v == nullptr || (b.center - cur.body.position).squaredNorm() > r2 || !grid.inWindow(b.center)) {
+      frt_.push_back(b);  // far away / outside the window: stays as it is
+      continue;
+    }
+    ++st.rechecked_voxels;
+    evaluateCurrentWithRaycast(cur, b.center, *v, grid);
+    if (!v->wellObserved()) evaluateHistory(b.key, *v, grid, st);
+    if (!v->wellObserved()) MarkPtFrontier(*v);
+    const FrontierTier tier = tierOf(*v);
+    v->recorded = tier;
+    if (tier == FrontierTier::kNone) {
+      ++st.recheck_resolved;
+      continue;
+    }
+    b.tier = tier;
+    frt_.push_back(b);
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// Line 12: ClusterFrt. Region growing over P_frt + P_old with the normal-aware metric
+// d = lambda1 |p_i - p_j| - lambda2 n_i.n_j <= threshold, same tier only, bounded by the
+// seed-normal deviation and the cluster extent.
+
+void FrontierDetector::ClusterFrt(FrontierStats& st) {
+  st.clustered_voxels = frt_.size();
+  if (frt_.empty()) return;
+  std::sort(frt_.begin(), frt_.end(), [](const FrtVoxel& a, const FrtVoxel& b) { return a.key < b.key; });
+  frt_.erase(std::unique(frt_.begin(), frt_.end(), [](const FrtVoxel& a, const FrtVoxel& b) { return a.key == b.key; }),
+             frt_.end());
+  std::unordered_map<VoxelKey, std::uint32_t> index;
+  index.reserve(frt_.size() * 2);
+  for (std::uint32_t i = 0; i < frt_.size(); ++i) index.emplace(frt_[i].key, i);
+
+  const double nr = cfg_.cluster_neighbor_radius_m;
+  const int k = static_cast<int>(std::ceil(nr / spec_.size_m));
+  std::vector<core::Vec3i> offsets;
+  for (int dx = -k; dx <= k; ++dx)
+    for (int dy = -k; dy <= k; ++dy)
+      for (int dz = -k; dz <= k; ++dz)
+        if ((dx || dy || dz) && core::Vec3(dx, dy, dz).norm() * spec_.size_m <= nr + 1e-9) offsets.emplace_back(dx, dy, dz);
+
+  const double cos_dev = std::cos(cfg_.cluster_max_normal_dev_deg * M_PI / 180.0);
+  const double ext2 = cfg_.cluster_max_extent_m * cfg_.cluster_max_extent_m;
+  // Seeds in order of local planarity (mean normal agreement with the neighbours, like
+  // curvature-ordered region growing): a seed inside a face, not on an edge, so that the
+  // seed-normal bound separates the faces of a corner.
+  std::vector<double> agreement(frt_.size(), 0.0);
+  for (std::uint32_t i = 0; i < frt_.size(); ++i) {
+    const core::Vec3i ci = VoxelGridSpec::unpack(frt_[i].key);
+    double sum = 0;
+    int cnt = 0;
+    for (const core::Vec3i& o : offsets) {
+      auto it = index.find(VoxelGridSpec::pack(ci + o));
+      if (it == index.end()) continue;
+      sum += frt_[i].normal.dot(frt_[it->second].normal);
+      ++cnt;
+    }
+    agreement[i] = cnt > 0 ? sum / cnt + 1e-3 * std::min(cnt, 26) : -1.0;
+  }
+  std::vector<std::uint32_t> order(frt_.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return agreement[a] > agreement[b]; });
+
+  std::vector<std::uint8_t> visited(frt_.size(), 0);
+  std::vector<const FrtVoxel*> members;
+  std::deque<std::uint32_t> queue;
+  for (const std::uint32_t s : order) {
+    if (visited[s]) continue;
+    visited[s] = 1;
+    const FrtVoxel& seed = frt_[s];
+    members.clear();
+    queue.clear();
+    queue.push_back(s);
+    while (!queue.empty()) {
+      const FrtVoxel& cur = frt_[queue.front()];
+      queue.pop_front();
+      members.push_back(&cur);
+      const core::Vec3i ci = VoxelGridSpec::unpack(cur.key);
+      for (const core::Vec3i& o : offsets) {
+        auto it = index.find(VoxelGridSpec::pack(ci + o));
+        if (it == index.end() || visited[it->second]) continue;
+        const FrtVoxel& nb = frt_[it->second];
+        if (nb.tier != seed.tier) continue;
+        const double d = cfg_.cluster_lambda1 * (cur.center - nb.center).norm() - cfg_.cluster_lambda2 * cur.normal.dot(nb.normal);
+        if (d > cfg_.cluster_threshold) continue;
+        if (nb.normal.dot(seed.normal) < cos_dev) continue;
+        if ((nb.center - seed.center).squaredNorm() > ext2) continue;
+        visited[it->second] = 1;
+        queue.push_back(it->second);
+      }
+    }
+    if (static_cast<int>(members.size()) >= cfg_.min_cluster_voxels) {
+      createCluster(members, seed.tier);
+      ++st.clusters_added;
+    } else {
+      for (const FrtVoxel* m : members) pending_[m->key] = Pending{m->normal.cast<float>(), m->tier};
+    }
+  }
+}
+
+std::uint32_t FrontierDetector::createCluster(const std::vector<const FrtVoxel*>& members, FrontierTier tier) {
+  Cluster c;
+  c.fc.id = next_cluster_id_++;
+  c.fc.type = toType(tier);
+  c.keys.reserve(members.size());
+  c.fc.voxels_w.reserve(3 * members.size());
+  c.fc.normals_w.reserve(3 * members.size());
+  for (const FrtVoxel* m : members) {
+    c.keys.push_back(m->key);
+    for (int k = 0; k < 3; ++k) {
+      c.fc.voxels_w.push_back(static_cast<float>(m->center[k]));
+      c.fc.normals_w.push_back(static_cast<float>(m->normal[k]));
+    }
+    owner_[m->key] = c.fc.id;
+    pending_.erase(m->key);
+  }
+  rebuildClusterSummary(c);
+  const std::uint32_t id = c.fc.id;
+  clusters_.emplace(id, std::move(c));
+  changed_ids_.push_back(id);
+  return id;
+}
+
+void FrontierDetector::rebuildClusterSummary(Cluster& c) const {
+  core::FrontierCluster& fc = c.fc;
+  fc.box_w = core::Aabb{};
+  core::Vec3 sum = core::Vec3::Zero(), nsum = core::Vec3::Zero();
+  const std::size_t n = fc.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const core::Vec3 p = clusterVoxel(fc, i);
+    fc.box_w.extend(p);
+    sum += p;
+    nsum += clusterNormal(fc, i);
+  }
+  fc.centroid_w = n > 0 ? core::Vec3(sum / static_cast<double>(n)) : core::Vec3::Zero();
+  fc.normal_w = nsum.norm() > 1e-6 ? core::Vec3(nsum.normalized())
+                                   : (n > 0 ? core::Vec3(clusterNormal(fc, 0).normalized()) : core::Vec3::UnitX());
+}
+
+// ------------------------------------------------------------------------------------------
+// Queries
+
+core::FrontierClusterDelta FrontierDetector::fullState(core::TimeNs stamp_ns) const {
+  core::FrontierClusterDelta d;
+  d.stamp_ns = stamp_ns;
+  d.seq = seq_;
+  d.version = version_;
+  d.full_state = true;
+  d.changed.reserve(clusters_.size());
+  for (const auto& [id, c] : clusters_) d.changed.push_back(c.fc);
+  d.total_clusters = static_cast<std::uint32_t>(clusters_.size());
+  return d;
+}
+
+const core::FrontierCluster* FrontierDetector::cluster(std::uint32_t id) const {
+  auto it = clusters_.find(id);
+  return it == clusters_.end() ? nullptr : &it->second.fc;
+}
+
+std::vector<std::uint32_t> FrontierDetector::clusterIds() const {
+  std::vector<std::uint32_t> ids;
+  ids.reserve(clusters_.size());
+  for (const auto& [id, c] : clusters_) ids.push_back(id);
+  return ids;
+}
+
+FrontierTier FrontierDetector::frontierTierAt(const core::Vec3& p_w) const {
+  const VoxelKey key = VoxelGridSpec::pack(spec_.index(p_w));
+  if (auto it = owner_.find(key); it != owner_.end()) {
+    return clusters_.at(it->second).fc.type == core::FrontierType::kCamera ? FrontierTier::kCamera : FrontierTier::kLidar;
+  }
+  if (auto it = pending_.find(key); it != pending_.end()) return it->second.tier;
+  return FrontierTier::kNone;
+}
+
+FrontierMemory FrontierDetector::memory() const {
+  FrontierMemory m;
+  m.obs_map_bytes = obs_.memoryBytes();
+  m.hist_tree_bytes = hist_.treeMemoryBytes();
+  m.hist_orientation_bytes = hist_.orientationMemoryBytes();
+  std::size_t q = 0;
+  for (const auto& [id, c] : clusters_) {
+    q += sizeof(Cluster) + 48 /* map node */ + c.keys.capacity() * sizeof(VoxelKey) +
+         (c.fc.voxels_w.capacity() + c.fc.normals_w.capacity()) * sizeof(float);
+  }
+  constexpr std::size_t kOwnerNode = 32, kPendingNode = 48;  // node allocations incl. malloc header
+  q += owner_.bucket_count() * sizeof(void*) + owner_.size() * kOwnerNode;
+  q += pending_.bucket_count() * sizeof(void*) + pending_.size() * kPendingNode;
+  m.cluster_queue_bytes = q;
+  return m;
+}
+
+}  // namespace slider::frontier

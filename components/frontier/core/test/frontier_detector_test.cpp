@@ -1,0 +1,387 @@
+// Unit tests of the history-aware frontier detector on synthetic scenes (no DDS).
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "slider/frontier/frontier_detector.h"
+#include "synthetic_world.h"
+
+namespace slider::frontier {
+namespace {
+
+using testing::generateScan;
+using testing::ScanPattern;
+using testing::SyntheticWorld;
+using core::Vec3;
+
+core::Aabb box(const Vec3& lo, const Vec3& hi) { return core::Aabb{lo, hi}; }
+core::Pose at(double x, double y, double yaw = 0.0) { return core::Pose::fromYaw(Vec3(x, y, 1.5), yaw); }
+
+// Frontier voxels (centre key -> tier) over every live cluster.
+std::map<VoxelKey, core::FrontierType> clusterVoxels(const FrontierDetector& det) {
+  std::map<VoxelKey, core::FrontierType> out;
+  VoxelGridSpec spec{det.config().voxel_size_m};
+  for (const auto id : det.clusterIds()) {
+    const auto* c = det.cluster(id);
+    for (std::size_t i = 0; i < c->size(); ++i) {
+      const Vec3 p(c->voxels_w[3 * i], c->voxels_w[3 * i + 1], c->voxels_w[3 * i + 2]);
+      out[VoxelGridSpec::pack(spec.index(p))] = c->type;
+    }
+  }
+  return out;
+}
+
+std::size_t countType(const FrontierDetector& det, core::FrontierType t) {
+  std::size_t n = 0;
+  for (const auto& [k, ty] : clusterVoxels(det)) n += ty == t;
+  return n;
+}
+
+// A single wall facing -x at distance `dist` from a robot at the origin.
+struct WallScene {
+  SyntheticWorld world{box(Vec3(-5, -5, 0), Vec3(16, 5, 4))};
+  explicit WallScene(double dist) { world.addBox(Vec3(dist, -2, 0.5), Vec3(dist + 0.2, 2, 3.0)); }
+};
+
+TEST(FrontierConfig, ValidateNamesTheField) {
+  FrontierConfig c;
+  EXPECT_NO_THROW(c.validate());
+  c.voxel_size_m = -1;
+  try {
+    c.validate();
+    FAIL() << "expected invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("voxel_size_m"), std::string::npos);
+  }
+  c = FrontierConfig{};
+  c.camera.min_elevation_deg = 60;  // above max
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c = FrontierConfig{};
+  c.min_cluster_voxels = 0;
+  EXPECT_THROW(FrontierDetector{c}, std::invalid_argument);
+}
+
+TEST(FrontierDetector, WallAt3mIsNotAFrontier) {
+  WallScene s(3.0);
+  FrontierDetector det(FrontierConfig{});
+  const auto up = det.processScan(generateScan(s.world, at(0, 0), ScanPattern{}), s.world);
+  EXPECT_GT(up.stats.scan_voxels, 150u);
+  EXPECT_EQ(up.stats.remaining_after_current, 0u);
+  EXPECT_EQ(det.clusterCount(), 0u);
+  EXPECT_TRUE(up.delta.changed.empty());
+  for (const auto& [k, v] : det.observationMap().voxels()) EXPECT_TRUE(v.wellObserved());
+}
+
+TEST(FrontierDetector, WallAt8mIsACameraFrontier) {
+  WallScene s(8.0);
+  FrontierDetector det(FrontierConfig{});
+  const auto up = det.processScan(generateScan(s.world, at(0, 0), ScanPattern{}), s.world);
+  ASSERT_GT(det.clusterCount(), 0u);
+  EXPECT_EQ(countType(det, core::FrontierType::kLidar), 0u);
+  // Nearly every observed wall voxel is in a camera frontier cluster.
+  EXPECT_GE(countType(det, core::FrontierType::kCamera), up.stats.scan_voxels * 9 / 10);
+  for (const auto& fc : up.delta.changed) {
+    EXPECT_EQ(fc.type, core::FrontierType::kCamera);
+    EXPECT_LT(fc.normal_w.dot(Vec3(-1, 0, 0)), -0.0 + 1.01);
+    EXPECT_GT(fc.normal_w.dot(Vec3(-1, 0, 0)), 0.9);  // faces the robot
+    EXPECT_EQ(fc.voxels_w.size(), fc.normals_w.size());
+  }
+  EXPECT_EQ(up.delta.total_clusters, det.clusterCount());
+  EXPECT_EQ(up.delta.version, 1u);
+}
+
+TEST(FrontierDetector, WallAt12_5mIsALidarFrontier) {
+  WallScene s(12.5);
+  FrontierDetector det(FrontierConfig{});
+  const auto up = det.processScan(generateScan(s.world, at(0, 0), ScanPattern{}), s.world);
+  EXPECT_EQ(up.stats.dropped_out_of_range, 0u);  // all within the 13 m update range
+  ASSERT_GT(det.clusterCount(), 0u);
+  EXPECT_EQ(countType(det, core::FrontierType::kCamera), 0u);
+  EXPECT_GE(countType(det, core::FrontierType::kLidar), up.stats.scan_voxels * 9 / 10);
+}
+
+TEST(FrontierDetector, WallBeyond13mIsDroppedAndCounted) {
+  WallScene s(13.5);
+  FrontierDetector det(FrontierConfig{});
+  ScanPattern pat;
+  pat.max_range_m = 20.0;  // the sensor reports farther than the processed range
+  const auto up = det.processScan(generateScan(s.world, at(0, 0), pat), s.world);
+  EXPECT_GT(up.stats.dropped_out_of_range, 0u);
+  EXPECT_EQ(up.stats.scan_voxels, 0u);
+  EXPECT_EQ(det.clusterCount(), 0u);
+}
+
+TEST(FrontierDetector, ObliquelySeenSurfaceIsACameraFrontier) {
+  // A long wall along x at y = 1 (faces -y); from the origin its voxels at |x| > ~3.9 m are
+  // seen at more than 75 deg incidence although closer than r_camera.
+  SyntheticWorld w(box(Vec3(-8, -3, 0), Vec3(8, 3, 4)));
+  w.addBox(Vec3(-7, 1.0, 0.5), Vec3(7, 1.2, 3.0));
+  FrontierDetector det(FrontierConfig{});
+  det.processScan(generateScan(w, at(0, 0), ScanPattern{}), w);
+  EXPECT_EQ(det.frontierTierAt(Vec3(0.5, 1.05, 1.5)), FrontierTier::kNone);   // head-on, 1 m
+  EXPECT_EQ(det.frontierTierAt(Vec3(2.1, 1.05, 1.5)), FrontierTier::kNone);   // 64 deg, 2.3 m
+  EXPECT_EQ(det.frontierTierAt(Vec3(4.3, 1.05, 1.5)), FrontierTier::kCamera); // 77 deg, 4.4 m
+  // Without the facing constraint the same voxel is good.
+  FrontierConfig c;
+  c.camera_max_incidence_deg = 90.0;
+  FrontierDetector det2(c);
+  det2.processScan(generateScan(w, at(0, 0), ScanPattern{}), w);
+  EXPECT_EQ(det2.frontierTierAt(Vec3(4.3, 1.05, 1.5)), FrontierTier::kNone);
+}
+
+// Surface S (faces -x) at x = 5; occluder O at x = 3 between S and pose A = (1, 0). From
+// pose B = (-1, 5.5) S is visible at ~8 m. A is within r_camera of S, but only through O.
+struct OcclusionScene {
+  SyntheticWorld with_o{box(Vec3(-4, -4, 0), Vec3(8, 8, 4))};
+  SyntheticWorld without_o{box(Vec3(-4, -4, 0), Vec3(8, 8, 4))};
+  OcclusionScene() {
+    for (auto* w : {&with_o, &without_o}) w->addBox(Vec3(5.0, -1, 0.5), Vec3(5.2, 1, 2.5));
+    with_o.addBox(Vec3(3.0, -1.5, 0.0), Vec3(3.2, 1.5, 3.5));
+  }
+};
+
+TEST(FrontierDetector, HistoryOcclusionRaycastRejectsPoseBehindWall) {
+  OcclusionScene s;
+  const Vec3 s_voxel(5.1, 0.9, 1.5);  // S voxel visible from B
+  for (const bool grid_has_occluder : {true, false}) {
+    FrontierDetector det(FrontierConfig{});
+    const SyntheticWorld& grid = grid_has_occluder ? s.with_o : s.without_o;
+    // Scans always come from the real world (with O): A does not see S at all.
+    det.processScan(generateScan(s.with_o, at(1, 0), ScanPattern{}), grid);
+    EXPECT_EQ(det.observationMap().find(VoxelGridSpec::pack(VoxelGridSpec{0.2}.index(s_voxel))), nullptr);
+    const auto up = det.processScan(generateScan(s.with_o, at(-1, 5.5), ScanPattern{}), grid);
+    ASSERT_NE(det.observationMap().find(VoxelGridSpec::pack(VoxelGridSpec{0.2}.index(s_voxel))), nullptr);
+    EXPECT_GT(up.stats.history_raycasts, 0u);
+    if (grid_has_occluder) {
+      EXPECT_EQ(det.frontierTierAt(s_voxel), FrontierTier::kCamera) << "A saw S only through O";
+    } else {
+      EXPECT_EQ(det.frontierTierAt(s_voxel), FrontierTier::kNone) << "without O, A's history counts";
+      EXPECT_GT(up.stats.inferred_by_history, 0u);
+    }
+  }
+}
+
+TEST(FrontierDetector, SurfaceSeenThenLeftBehindIsNotAFrontierOnReturn) {
+  // Wall W at x = 3 (faces -x), seen from the origin at 3 m. The robot flies away until the
+  // 20 m window has slid past W (M_obs pruned), then comes back to (-5, 0): W at 8 m.
+  SyntheticWorld w(box(Vec3(-10, -5, 0), Vec3(10, 45, 4)));
+  w.addBox(Vec3(3.0, -1, 0.5), Vec3(3.2, 1, 2.5));
+  const Vec3 window_size(20, 20, 8);
+  const Vec3 w_voxel(3.1, 0.1, 1.5);
+  const VoxelKey w_key = VoxelGridSpec::pack(VoxelGridSpec{0.2}.index(w_voxel));
+  auto fly = [&](FrontierDetector& det, const std::vector<Vec3>& waypoints) {
+    Vec3 p = waypoints.front();
+    FrontierUpdate last;
+    for (std::size_t i = 1; i < waypoints.size(); ++i) {
+      const Vec3 d = waypoints[i] - p;
+      const int steps = std::max(1, static_cast<int>(std::ceil(d.norm() / 0.5)));
+      const Vec3 from = p;
+      for (int k = 1; k <= steps; ++k) {
+        p = from + d * (static_cast<double>(k) / steps);
+        w.centerWindow(p, window_size);
+        last = det.processScan(generateScan(w, at(p.x(), p.y()), ScanPattern{240, 60}), w);
+      }
+    }
+    return last;
+  };
+  FrontierDetector det(FrontierConfig{});
+  w.centerWindow(Vec3(0, 0, 1.5), window_size);
+  det.processScan(generateScan(w, at(0, 0), ScanPattern{}), w);
+  const ObsVoxel* seen = det.observationMap().find(w_key);
+  ASSERT_NE(seen, nullptr);
+  EXPECT_TRUE(seen->wellObserved());
+  fly(det, {Vec3(0, 0, 1.5), Vec3(0, 30, 1.5)});
+  EXPECT_EQ(det.observationMap().find(w_key), nullptr) << "pruned when the window slid past";
+  fly(det, {Vec3(0, 30, 1.5), Vec3(-5, 30, 1.5), Vec3(-5, 0, 1.5)});
+  const ObsVoxel* back = det.observationMap().find(w_key);
+  ASSERT_NE(back, nullptr) << "re-observed on return";
+  EXPECT_TRUE(back->wellObserved()) << "inferred from history";
+  EXPECT_EQ(det.frontierTierAt(w_voxel), FrontierTier::kNone);
+
+  // Control: without the early history, the same return view leaves W a camera frontier.
+  FrontierDetector fresh(FrontierConfig{});
+  w.centerWindow(Vec3(-5, 0, 1.5), window_size);
+  fresh.processScan(generateScan(w, at(-5, 0), ScanPattern{}), w);
+  EXPECT_EQ(fresh.frontierTierAt(w_voxel), FrontierTier::kCamera);
+}
+
+TEST(FrontierDetector, NormalAwareMetricSplitsBoxCorner) {
+  // Box corner at (5, 1): faces x = 5 (normal -x) and y = 1 (normal -y), seen at 6-8 m.
+  SyntheticWorld w(box(Vec3(-3, -6, 0), Vec3(10, 6, 4)));
+  w.addBox(Vec3(5, 1, 0.5), Vec3(7, 3, 2.5));
+  FrontierDetector det(FrontierConfig{});
+  det.processScan(generateScan(w, at(0, -4), ScanPattern{}), w);
+  ASSERT_GE(det.clusterCount(), 2u);
+  int facing_x = 0, facing_y = 0;
+  for (const auto id : det.clusterIds()) {
+    const auto* c = det.cluster(id);
+    const bool fx = c->normal_w.dot(Vec3(-1, 0, 0)) > 0.9, fy = c->normal_w.dot(Vec3(0, -1, 0)) > 0.9;
+    EXPECT_TRUE(fx || fy) << "cluster " << id << " mixes faces, normal " << c->normal_w.transpose();
+    facing_x += fx;
+    facing_y += fy;
+  }
+  EXPECT_GE(facing_x, 1);
+  EXPECT_GE(facing_y, 1);
+
+  // Distance-only clustering (lambda2 = 0) merges the two faces into one cluster.
+  FrontierConfig c;
+  c.cluster_lambda2 = 0.0;
+  c.cluster_threshold = 0.35;
+  c.cluster_max_normal_dev_deg = 180.0;
+  FrontierDetector plain(c);
+  plain.processScan(generateScan(w, at(0, -4), ScanPattern{}), w);
+  bool merged = false;
+  for (const auto id : plain.clusterIds()) {
+    const auto* cl = plain.cluster(id);
+    bool has_x = false, has_y = false;
+    for (std::size_t i = 0; i < cl->size(); ++i) {
+      has_x |= cl->normals_w[3 * i] < -0.9f;
+      has_y |= cl->normals_w[3 * i + 1] < -0.9f;
+    }
+    merged |= has_x && has_y;
+  }
+  EXPECT_TRUE(merged);
+}
+
+// Two walls at 8 m, one in +x and one in -x.
+struct TwoWalls {
+  SyntheticWorld world{box(Vec3(-10, -5, 0), Vec3(10, 5, 4))};
+  TwoWalls() {
+    world.addBox(Vec3(8.0, -2, 0.5), Vec3(8.2, 2, 3.0));
+    world.addBox(Vec3(-8.2, -2, 0.5), Vec3(-8.0, 2, 3.0));
+  }
+};
+
+TEST(FrontierDetector, ClusterIdsStableAcrossScansThatDoNotTouchThem) {
+  TwoWalls s;
+  FrontierDetector det(FrontierConfig{});
+  const auto full = generateScan(s.world, at(0, 0), ScanPattern{});
+  const auto first = det.processScan(full, s.world);
+  ASSERT_GE(det.clusterCount(), 2u);
+  std::set<std::uint32_t> plus_x;
+  for (const auto& fc : first.delta.changed) if (fc.centroid_w.x() > 0) plus_x.insert(fc.id);
+  ASSERT_FALSE(plus_x.empty());
+
+  // The identical scan again: nothing changes, the version stays.
+  const auto again = det.processScan(full, s.world);
+  EXPECT_TRUE(again.delta.changed.empty());
+  EXPECT_TRUE(again.delta.removed.empty());
+  EXPECT_EQ(again.delta.version, first.delta.version);
+
+  // Move closer to the -x wall (it becomes good), scanning only the -x half: the +x
+  // clusters keep their ids and are not in the delta; the -x clusters are removed.
+  auto partial = generateScan(s.world, at(-5, 0), ScanPattern{});
+  std::vector<float> kept;
+  for (std::size_t i = 0; i < partial.size(); ++i)
+    if (partial.xyz_w[3 * i] < 0) kept.insert(kept.end(), partial.xyz_w.begin() + 3 * i, partial.xyz_w.begin() + 3 * i + 3);
+  partial.xyz_w = kept;
+  const auto third = det.processScan(partial, s.world);
+  EXPECT_FALSE(third.delta.removed.empty());
+  EXPECT_GT(third.delta.version, first.delta.version);
+  for (const auto& fc : third.delta.changed) EXPECT_EQ(plus_x.count(fc.id), 0u);
+  for (const auto id : third.delta.removed) EXPECT_EQ(plus_x.count(id), 0u);
+  for (const auto id : plus_x) EXPECT_NE(det.cluster(id), nullptr);
+  for (const auto id : det.clusterIds()) EXPECT_GT(det.cluster(id)->centroid_w.x(), 0.0);
+  // fullState holds exactly the live clusters.
+  const auto fs = det.fullState(42);
+  EXPECT_TRUE(fs.full_state);
+  EXPECT_EQ(fs.changed.size(), det.clusterCount());
+  EXPECT_EQ(fs.version, det.version());
+}
+
+TEST(FrontierDetector, ClusterDisappearsWhenObservedWell) {
+  WallScene s(8.0);
+  FrontierDetector det(FrontierConfig{});
+  const auto a = det.processScan(generateScan(s.world, at(0, 0), ScanPattern{}), s.world);
+  ASSERT_GT(det.clusterCount(), 0u);
+  const auto b = det.processScan(generateScan(s.world, at(5, 0), ScanPattern{}), s.world);  // 3 m away
+  EXPECT_EQ(det.clusterCount(), 0u);
+  EXPECT_EQ(b.delta.removed.size(), a.delta.changed.size());
+  EXPECT_GT(b.stats.resolved_frontiers, 0u);
+  // Ids are never reused.
+  const auto c = det.processScan(generateScan(s.world, at(-3, 0), ScanPattern{}), s.world);  // 11 m
+  EXPECT_TRUE(c.delta.changed.empty()) << "already good from the close view";
+}
+
+TEST(FrontierDetector, NaNPointsDroppedAndCounted) {
+  WallScene s(8.0);
+  const auto clean = generateScan(s.world, at(0, 0), ScanPattern{});
+  auto dirty = clean;
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  for (float v : {nan, inf}) dirty.xyz_w.insert(dirty.xyz_w.end(), {v, 0.0f, 1.0f});
+  dirty.xyz_w.insert(dirty.xyz_w.end(), {1.0f, nan, 1.0f});
+  FrontierDetector a(FrontierConfig{}), b(FrontierConfig{});
+  const auto ua = a.processScan(clean, s.world);
+  const auto ub = b.processScan(dirty, s.world);
+  EXPECT_EQ(ub.stats.dropped_nonfinite, 3u);
+  EXPECT_EQ(ua.stats.dropped_nonfinite, 0u);
+  EXPECT_EQ(ub.stats.input_points, ua.stats.input_points + 3);
+  EXPECT_EQ(clusterVoxels(a), clusterVoxels(b));
+}
+
+TEST(FrontierDetector, BadPoseAndEmptyScanAreHandled) {
+  WallScene s(8.0);
+  FrontierDetector det(FrontierConfig{});
+  auto scan = generateScan(s.world, at(0, 0), ScanPattern{});
+  scan.sensor_pose_w.position.x() = std::numeric_limits<double>::quiet_NaN();
+  const auto r = det.processScan(scan, s.world);
+  EXPECT_TRUE(r.stats.rejected);
+  EXPECT_EQ(det.clusterCount(), 0u);
+  EXPECT_EQ(det.history().size(), 0u);
+  core::LidarScan empty;
+  empty.sensor_pose_w = at(0, 0);
+  const auto e = det.processScan(empty, s.world);
+  EXPECT_FALSE(e.stats.rejected);
+  EXPECT_EQ(e.stats.scan_voxels, 0u);
+  EXPECT_TRUE(e.delta.changed.empty());
+  EXPECT_EQ(det.history().size(), 1u);  // the pose is still history
+  core::LidarScan ragged;
+  ragged.sensor_pose_w = at(0, 0);
+  ragged.xyz_w = {1.0f, 2.0f};
+  EXPECT_TRUE(det.processScan(ragged, s.world).stats.rejected);
+}
+
+TEST(FrontierDetector, HistorySampling) {
+  FrontierDetector det(FrontierConfig{});
+  EXPECT_TRUE(det.addHistoryPose(at(0, 0)));
+  EXPECT_FALSE(det.addHistoryPose(at(0.1, 0)));         // 0.1 m
+  EXPECT_TRUE(det.addHistoryPose(at(0.25, 0)));         // 0.25 m
+  EXPECT_FALSE(det.addHistoryPose(at(0.25, 0, 0.1)));   // 5.7 deg
+  EXPECT_TRUE(det.addHistoryPose(at(0.25, 0, 0.2)));    // 11.5 deg
+  core::Pose bad = at(0, 0);
+  bad.position.z() = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(det.addHistoryPose(bad));
+  EXPECT_EQ(det.history().size(), 3u);
+  const auto m = det.memory();
+  EXPECT_GT(m.hist_tree_bytes, 3 * sizeof(float) * 3);
+  EXPECT_GE(m.hist_orientation_bytes, 3 * 16u);
+}
+
+TEST(FrontierDetector, GlobalVariantMatchesLocalOnSmallStaticScene) {
+  SyntheticWorld w(box(Vec3(-10, -10, 0), Vec3(10, 10, 4)));
+  w.addBox(Vec3(4, -3, 0.0), Vec3(4.4, 3, 2.5));
+  w.addBox(Vec3(-6, 2, 0.0), Vec3(-4, 4, 3.0));
+  w.addCylinder(2, 5, 0.3, 0.0, 4.0);
+  w.addCylinder(-3, -5, 0.4, 0.0, 4.0);
+  w.addBox(Vec3(-10, -10, -0.2), Vec3(10, 10, 0.0));  // floor
+  FrontierConfig lc, gc;
+  gc.mode = FrontierMode::kGlobalMap;
+  FrontierDetector local(lc), global(gc);
+  const std::vector<core::Pose> path = {at(0, 0), at(0.3, 0.2, 0.3), at(0.6, 0.4, 0.6), at(1.0, 0.4, 0.9)};
+  std::uint32_t seed = 1;
+  for (const auto& p : path) {
+    ScanPattern pat;
+    pat.seed = seed++;
+    const auto scan = generateScan(w, p, pat);
+    local.processScan(scan, w);
+    global.processScan(scan, w);
+  }
+  const auto lv = clusterVoxels(local), gv = clusterVoxels(global);
+  ASSERT_GT(lv.size(), 50u);
+  EXPECT_EQ(lv, gv);
+  EXPECT_EQ(local.clusterCount(), global.clusterCount());
+}
+
+}  // namespace
+}  // namespace slider::frontier
