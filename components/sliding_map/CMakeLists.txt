@@ -1,4 +1,5 @@
 add_subdirectory(core)
+add_subdirectory(bench)
 if(NOT SLIDER_CORES_ONLY)
   add_subdirectory(node)
 endif()

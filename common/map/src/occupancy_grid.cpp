@@ -7,29 +7,6 @@
 #include <string>
 
 namespace slider::map {
-namespace {
-
-// Calls fn(addr, idx_g) for every cell of box b (must lie inside the window), z fastest.
-template <class Fn>
-void forEachCell(const SlidingIndex& index, const IndexBox& b, Fn&& fn) {
-  if (b.empty()) return;
-  const Vec3i& s = index.size();
-  Vec3i i;
-  for (i.x() = b.min.x(); i.x() <= b.max.x(); ++i.x()) {
-    const auto lx = static_cast<std::size_t>(posMod(i.x(), s.x()));
-    for (i.y() = b.min.y(); i.y() <= b.max.y(); ++i.y()) {
-      const auto ly = static_cast<std::size_t>(posMod(i.y(), s.y()));
-      const std::size_t base = (lx * static_cast<std::size_t>(s.y()) + ly) * static_cast<std::size_t>(s.z());
-      int lz = posMod(b.min.z(), s.z());
-      for (i.z() = b.min.z(); i.z() <= b.max.z(); ++i.z()) {
-        fn(base + static_cast<std::size_t>(lz), static_cast<const Vec3i&>(i));
-        if (++lz == s.z()) lz = 0;
-      }
-    }
-  }
-}
-
-}  // namespace
 
 OccupancyGrid::OccupancyGrid(double resolution_m, const Vec3i& size_i, const Vec3i& center_g,
                              double inflation_radius_m)
@@ -83,15 +60,6 @@ void OccupancyGrid::inflate(const Vec3i& c, int delta, const IndexBox& region) {
   }
 }
 
-void OccupancyGrid::inflateEntering(const Vec3i& c, const IndexBox& old_win, const IndexBox& new_win) {
-  // Kernel cells in new_win \ old_win, as disjoint boxes; the kernel is clipped to each.
-  const IndexBox kbox{c - Vec3i::Constant(kernel_radius_i_), c + Vec3i::Constant(kernel_radius_i_)};
-  for (const IndexBox& e : boxDifference(new_win, old_win)) {
-    const IndexBox part = e.intersect(kbox);
-    if (!part.empty()) inflate(c, +1, part);
-  }
-}
-
 bool OccupancyGrid::setOccupied(const Vec3i& idx_g) {
   if (!index_.inWindow(idx_g)) return false;
   const std::size_t a = index_.address(idx_g);
@@ -112,47 +80,74 @@ bool OccupancyGrid::clearOccupied(const Vec3i& idx_g) {
   return true;
 }
 
-void OccupancyGrid::clearBox(const IndexBox& b) {
-  forEachCell(index_, b, [&](std::size_t a, const Vec3i&) {
-    clearBit(a);
-    if (wide_) counts16_[a] = 0; else counts8_[a] = 0;
-  });
+void OccupancyGrid::clearRun(std::size_t addr, std::size_t len) {
+  if (wide_) std::fill_n(counts16_.begin() + static_cast<std::ptrdiff_t>(addr), len, std::uint16_t{0});
+  else std::fill_n(counts8_.begin() + static_cast<std::ptrdiff_t>(addr), len, std::uint8_t{0});
+  const std::size_t end = addr + len;
+  for (std::size_t w = addr >> 6; w <= (end - 1) >> 6; ++w) {
+    const std::size_t lo = std::max(addr, w * 64) - w * 64, hi = std::min(end, w * 64 + 64) - w * 64;
+    const std::uint64_t mask = (hi - lo == 64) ? ~std::uint64_t{0} : (((std::uint64_t{1} << (hi - lo)) - 1) << lo);
+    bits_[w] &= ~mask;
+  }
 }
 
-void OccupancyGrid::slideTo(const Vec3i& new_center_g, const std::function<void(const Vec3i&)>& on_cleared) {
+template <class Fn>
+void OccupancyGrid::forEachOccupiedInRun(std::size_t addr, std::size_t len, const Vec3i& first, Fn&& fn) const {
+  const std::size_t end = addr + len;
+  for (std::size_t w = addr >> 6; w <= (end - 1) >> 6; ++w) {
+    std::uint64_t word = bits_[w];
+    while (word != 0) {
+      const std::size_t a = w * 64 + static_cast<std::size_t>(__builtin_ctzll(word));
+      word &= word - 1;
+      if (a < addr || a >= end) continue;
+      fn(Vec3i(first + Vec3i(0, 0, static_cast<int>(a - addr))));
+    }
+  }
+}
+
+void OccupancyGrid::slideTo(const Vec3i& new_center_g, const std::function<void(const Vec3i&)>& on_cleared,
+                            const std::function<void(std::size_t, std::size_t)>& on_slots_cleared) {
   if (new_center_g == index_.center()) return;
   const IndexBox old_win = index_.window();
   const IndexBox new_win = index_.windowAt(new_center_g);
   const IndexBox stay = old_win.intersect(new_win);
-  const std::vector<IndexBox> leaving = boxDifference(old_win, new_win);
-  // 1. Occupied cells that leave: report, and drop their contribution to the cells that stay.
-  for (const IndexBox& b : leaving) {
-    forEachCell(index_, b, [&](std::size_t a, const Vec3i& i) {
-      if (!bit(a)) return;
-      if (on_cleared) on_cleared(i);
-      inflate(i, -1, stay);
-      clearBit(a);
-      --occupied_count_;
+  // 1. Leaving cells, run by run: report occupied ones, drop their contribution to the cells
+  //    that stay, then zero the slots (the entering cells reuse them).
+  for (const IndexBox& b : boxDifference(old_win, new_win)) {
+    forEachSlotRun(index_, b, [&](std::size_t addr, std::size_t len, const Vec3i& first) {
+      if (occupied_count_ != 0) {
+        forEachOccupiedInRun(addr, len, first, [&](const Vec3i& i) {
+          if (on_cleared) on_cleared(i);
+          inflate(i, -1, stay);
+          --occupied_count_;
+        });
+      }
+      clearRun(addr, len);
+      if (on_slots_cleared) on_slots_cleared(addr, len);
     });
   }
-  // 2. Their slots are reused by the entering cells: zero them.
-  for (const IndexBox& b : leaving) clearBox(b);
   index_.setCenter(new_center_g);
   if (stay.empty() || occupied_count_ == 0) return;
-  // 3. Entering cells get the counts of occupied cells still inside, within the kernel
+  // 2. Entering cells get the counts of occupied cells still inside, within the kernel
   //    radius of the entering region (each such cell visited once).
+  const std::vector<IndexBox> entering = boxDifference(new_win, old_win);
   std::vector<IndexBox> bands;
-  for (const IndexBox& e : boxDifference(new_win, old_win)) {
+  for (const IndexBox& e : entering) {
     IndexBox d{e.min - Vec3i::Constant(kernel_radius_i_), e.max + Vec3i::Constant(kernel_radius_i_)};
     d = d.intersect(stay);
     if (!d.empty()) bands.push_back(d);
   }
   for (std::size_t j = 0; j < bands.size(); ++j) {
-    forEachCell(index_, bands[j], [&](std::size_t a, const Vec3i& i) {
-      if (!bit(a)) return;
-      for (std::size_t k = 0; k < j; ++k)
-        if (bands[k].contains(i)) return;
-      inflateEntering(i, old_win, new_win);
+    forEachSlotRun(index_, bands[j], [&](std::size_t addr, std::size_t len, const Vec3i& first) {
+      forEachOccupiedInRun(addr, len, first, [&](const Vec3i& i) {
+        for (std::size_t k = 0; k < j; ++k)
+          if (bands[k].contains(i)) return;
+        const IndexBox kbox{i - Vec3i::Constant(kernel_radius_i_), i + Vec3i::Constant(kernel_radius_i_)};
+        for (const IndexBox& e : entering) {
+          const IndexBox part = e.intersect(kbox);
+          if (!part.empty()) inflate(i, +1, part);
+        }
+      });
     });
   }
 }

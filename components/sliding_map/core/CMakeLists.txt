@@ -6,7 +6,3 @@ slider_add_core(NAME sliding_map_core
 slider_add_test(NAME sliding_map_core_test LABEL unit
   SOURCES test/sliding_map_test.cpp test/point_store_test.cpp
   DEPS sliding_map_core)
-
-slider_add_bench(NAME sliding_map_bench
-  SOURCES bench/sliding_map_bench.cpp
-  DEPS sliding_map_core nlohmann_json::nlohmann_json)

@@ -52,8 +52,8 @@ void SlidingMapConfig::validate() const {
   const double half_min = 0.5 * window_size_m.minCoeff();
   if (!std::isfinite(slide_threshold_m) || slide_threshold_m <= 0.0 || slide_threshold_m > half_min)
     bad("slide_threshold_m", "must be in (0, half the smallest window edge]");
-  if (hits_to_occupy < 1 || hits_to_occupy > 31) bad("hits_to_occupy", "must be in [1, 31]");
-  if (misses_to_clear < 0 || misses_to_clear > 32) bad("misses_to_clear", "must be in [0, 32]");
+  if (hits_to_occupy < 1 || hits_to_occupy > 15) bad("hits_to_occupy", "must be in [1, 15]");
+  if (misses_to_clear < 0 || misses_to_clear > 16) bad("misses_to_clear", "must be in [0, 16]");
   if (!std::isfinite(max_range_m) || max_range_m <= 0.0 || max_range_m > 200.0) bad("max_range_m", "must be in (0, 200]");
   if (!std::isfinite(min_range_m) || min_range_m < 0.0 || min_range_m >= max_range_m)
     bad("min_range_m", "must be in [0, max_range_m)");
@@ -76,7 +76,8 @@ SlidingMap::SlidingMap(const SlidingMapConfig& config)
       grid_(config.resolution_m, config.windowCells(), Vec3i::Zero(), config.inflation_radius_m),
       counters_(grid_.index().cellCount(), 0),
       count_cap_(static_cast<std::uint8_t>(config.hits_to_occupy + std::max(config.misses_to_clear, 1) - 1)),
-      store_(config.point_store) {}
+      store_(config.point_store),
+      store_filter_(config.point_store.leaf_m == config.resolution_m) {}
 
 void SlidingMap::noteChange(const Vec3i& idx_g, bool was_occupied) {
   changes_.try_emplace(packKey(idx_g), was_occupied);  // keeps the state at the last update
@@ -86,19 +87,16 @@ SlideStats SlidingMap::slideTo(const Vec3i& center_g) {
   SlideStats s;
   if (center_g == grid_.index().center()) return s;
   s.slid = true;
-  const std::vector<map::IndexBox> leaving = grid_.index().leavingBoxes(center_g);
-  grid_.slideTo(center_g, [&](const Vec3i& c) {
-    noteChange(c, true);
-    ++s.cells_cleared;
-  });
-  // counters of the slots that left (a slot's address does not depend on the centre)
+  grid_.slideTo(
+      center_g,
+      [&](const Vec3i& c) {
+        noteChange(c, true);
+        ++s.cells_cleared;
+      },
+      [&](std::size_t addr, std::size_t len) {  // hit counters of the slots that left
+        std::fill_n(counters_.begin() + static_cast<std::ptrdiff_t>(addr), len, std::uint8_t{0});
+      });
   const map::SlidingIndex& idx = grid_.index();
-  for (const map::IndexBox& b : leaving) {
-    Vec3i i;
-    for (i.x() = b.min.x(); i.x() <= b.max.x(); ++i.x())
-      for (i.y() = b.min.y(); i.y() <= b.max.y(); ++i.y())
-        for (i.z() = b.min.z(); i.z() <= b.max.z(); ++i.z()) counters_[idx.address(i)] = 0;
-  }
   if (config_.point_store_enabled) s.points_removed = store_.removeOutside(idx.bounds());
   return s;
 }
@@ -165,7 +163,16 @@ ScanInsertStats SlidingMap::insertScan(const core::LidarScan& scan) {
       ++st.cells_hit;
     }
     if (raycast) ray_ends.push_back(p);
-    if (config_.point_store_enabled) store_batch_.push_back(pf);
+    // Point store pre-filter: when its leaf equals the cell size, one point per cell is all
+    // it keeps, so only the first point of a cell is offered (saves the hash look-ups).
+    if (config_.point_store_enabled) {
+      if (!store_filter_) {
+        store_batch_.push_back(pf);
+      } else if ((counters_[a] & kStoredFlag) == 0) {
+        counters_[a] |= kStoredFlag;
+        store_batch_.push_back(pf);
+      }
+    }
   }
   if (raycast) {
     for (const Vec3& p : ray_ends) {
@@ -185,11 +192,12 @@ ScanInsertStats SlidingMap::insertScan(const core::LidarScan& scan) {
   const int n_occ = config_.hits_to_occupy;
   for (const std::uint32_t a : touched_) {
     const std::uint8_t c = counters_[a];
+    const std::uint8_t keep = c & kStoredFlag;
     const int before = c & kCountMask;
     int after = before;
     if ((c & kHitFlag) != 0) after = std::min(before + 1, int{count_cap_});
     else if ((c & kMissFlag) != 0 && before > 0) after = before - 1;
-    counters_[a] = static_cast<std::uint8_t>(after);
+    counters_[a] = static_cast<std::uint8_t>(after | keep);
     const bool was = before >= n_occ, now = after >= n_occ;
     if (was == now) continue;
     const Vec3i g = idx.localToGlobal(idx.addressToLocal(a));

@@ -66,9 +66,10 @@ class SyntheticScene {
     return best <= max_t ? best : std::numeric_limits<double>::infinity();
   }
 
-  // A scan of n rays from sensor position o; misses are not reported.
+  // A scan of n rays from sensor position o; misses are not reported. returns_target: cast
+  // rays until n returns were collected (at most 50 n rays).
   [[nodiscard]] core::LidarScan scan(const core::Vec3& o, std::size_t n, double max_range, std::mt19937& rng,
-                                     core::TimeNs stamp = 0) const {
+                                     core::TimeNs stamp = 0, bool returns_target = false) const {
     std::vector<const Pillar*> np;
     std::vector<const Box*> nb;
     for (const auto& p : pillars_)
@@ -81,7 +82,8 @@ class SyntheticScene {
     s.max_range_m = static_cast<float>(max_range);
     s.xyz_w.reserve(3 * n);
     std::uniform_real_distribution<double> az(-M_PI, M_PI), el(std::sin(-7.0 * M_PI / 180), std::sin(52.0 * M_PI / 180));
-    for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t max_rays = returns_target ? 50 * n : n;
+    for (std::size_t i = 0; i < max_rays && s.size() < n; ++i) {
       const double a = az(rng), sz = el(rng), cz = std::sqrt(1 - sz * sz);
       const core::Vec3 d(cz * std::cos(a), cz * std::sin(a), sz);
       const double t = intersect(o, d, max_range, np, nb);

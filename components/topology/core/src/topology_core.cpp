@@ -134,7 +134,7 @@ void TopologyCore::removeEdge(std::uint32_t id) {
   edges_.erase(it);
 }
 
-bool TopologyCore::linkedWithin(std::uint32_t a, std::uint32_t b, double bound) const {
+std::unordered_map<std::uint32_t, double> TopologyCore::distancesWithin(std::uint32_t a, double bound) const {
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   std::unordered_map<std::uint32_t, double> dist{{a, 0.0}};
@@ -142,7 +142,6 @@ bool TopologyCore::linkedWithin(std::uint32_t a, std::uint32_t b, double bound) 
   while (!open.empty()) {
     const auto [d, n] = open.top();
     open.pop();
-    if (n == b) return true;
     if (d > dist[n]) continue;
     for (std::uint32_t eid : nodes_.at(n).edges) {
       const Edge& e = edges_.at(eid);
@@ -155,7 +154,7 @@ bool TopologyCore::linkedWithin(std::uint32_t a, std::uint32_t b, double bound) 
       open.push({nd, nb});
     }
   }
-  return false;
+  return dist;
 }
 
 bool TopologyCore::adjacent(std::uint32_t a, std::uint32_t b) const {
@@ -320,16 +319,26 @@ void TopologyCore::connectNew(std::uint32_t id, const core::OccupancyQuery& map,
     if (c != id) cands.emplace_back((nodes_.at(c).p - p).norm(), c);
   std::sort(cands.begin(), cands.end());
   std::size_t tried = 0;
+  // Graph distances from the new node, refreshed after every edge it gets.
+  const double reach = cfg_.k_rate * cfg_.connect_radius_m;
+  std::unordered_map<std::uint32_t, double> dist;
+  if (cfg_.skip_if_connected) dist = distancesWithin(id, reach);
   for (const auto& [d, c] : cands) {
     if (tried >= cfg_.max_neighbors) break;
     if (!nodes_.count(c) || adjacent(id, c)) continue;
-    if (cfg_.skip_if_connected && linkedWithin(id, c, cfg_.k_rate * d)) {
-      ++st.edges_skipped_connected;
-      continue;
+    if (cfg_.skip_if_connected) {
+      const auto it = dist.find(c);
+      if (it != dist.end() && it->second <= cfg_.k_rate * d) {
+        ++st.edges_skipped_connected;
+        continue;
+      }
     }
     ++tried;
     const Vec3 q = nodes_.at(c).p;
-    if (auto path = findPath(p, q, cfg_.k_rate * std::max(d, 1e-6), map, st)) addSplitEdge(id, c, *path, st);
+    if (auto path = findPath(p, q, cfg_.k_rate * std::max(d, 1e-6), map, st)) {
+      addSplitEdge(id, c, *path, st);
+      if (cfg_.skip_if_connected) dist = distancesWithin(id, reach);
+    }
   }
 }
 
@@ -448,7 +457,13 @@ TopologyStats TopologyCore::update(const TopologyInput& in, const core::Occupanc
     for (const auto& vc : in.clusters->clusters) {
       now.insert(vc.id);
       if (seen_vcs_.count(vc.id)) continue;
-      for (const auto& vp : vc.viewpoints) addCandidate(vp.position_w, map, st, added);
+      for (const auto& vp : vc.viewpoints) {
+        // A VC reset re-offers the same viewpoints: only new or moved ones are candidates.
+        const auto it = offered_.find(vp.cluster_id);
+        if (it != offered_.end() && (it->second - vp.position_w).norm() <= cfg_.merge_radius_m) continue;
+        offered_[vp.cluster_id] = vp.position_w;
+        addCandidate(vp.position_w, map, st, added);
+      }
     }
     seen_vcs_ = std::move(now);
   }

@@ -33,6 +33,32 @@ struct GridMemory {
   [[nodiscard]] std::size_t total() const { return occupancy_bytes + inflation_bytes; }
 };
 
+// Calls fn(first_addr, len, first_idx_g) for every run of consecutive slots of box b (which
+// must lie inside the window): the cells (x, y, z0 .. z0 + len - 1) with consecutive memory
+// addresses (a z-run, split where the ring wraps).
+template <class Fn>
+void forEachSlotRun(const SlidingIndex& index, const IndexBox& b, Fn&& fn) {
+  if (b.empty()) return;
+  const Vec3i& s = index.size();
+  const int lz0 = posMod(b.min.z(), s.z());
+  const int nz = b.max.z() - b.min.z() + 1;
+  const int first_len = std::min(nz, s.z() - lz0);
+  Vec3i i;
+  for (i.x() = b.min.x(); i.x() <= b.max.x(); ++i.x()) {
+    const auto lx = static_cast<std::size_t>(posMod(i.x(), s.x()));
+    for (i.y() = b.min.y(); i.y() <= b.max.y(); ++i.y()) {
+      const std::size_t base = (lx * static_cast<std::size_t>(s.y()) + static_cast<std::size_t>(posMod(i.y(), s.y()))) *
+                               static_cast<std::size_t>(s.z());
+      i.z() = b.min.z();
+      fn(base + static_cast<std::size_t>(lz0), static_cast<std::size_t>(first_len), static_cast<const Vec3i&>(i));
+      if (first_len < nz) {
+        i.z() = b.min.z() + first_len;
+        fn(base, static_cast<std::size_t>(nz - first_len), static_cast<const Vec3i&>(i));
+      }
+    }
+  }
+}
+
 class OccupancyGrid {
  public:
   // Largest kernel (cells in the inflation sphere); radius <= ~2.4 m at 0.1 m resolution.
@@ -63,8 +89,11 @@ class OccupancyGrid {
 
   // Moves the window centre. Cells that leave are cleared (on_cleared is called with the
   // global index of every occupied cell that left, before it is cleared); inflation counts of
-  // the remaining cells drop their contributions, entering cells get theirs.
-  void slideTo(const Vec3i& new_center_g, const std::function<void(const Vec3i&)>& on_cleared = {});
+  // the remaining cells drop their contributions, entering cells get theirs. on_slots_cleared
+  // (first slot address, slot count) reports every contiguous run of slots that was cleared,
+  // so an owner can clear its own per-slot arrays (sliding_map's hit counters).
+  void slideTo(const Vec3i& new_center_g, const std::function<void(const Vec3i&)>& on_cleared = {},
+               const std::function<void(std::size_t, std::size_t)>& on_slots_cleared = {});
   // Forgets everything (window centre unchanged).
   void clear();
   // Clears and re-centres.
@@ -113,9 +142,9 @@ class OccupancyGrid {
   [[nodiscard]] std::uint32_t countAt(std::size_t a) const { return wide_ ? counts16_[a] : counts8_[a]; }
   // Adds delta (+1 / -1) to the count of every kernel cell around c that lies in `region`.
   void inflate(const Vec3i& c, int delta, const IndexBox& region);
-  // Adds +1 to kernel cells around c that lie in new_win but not in old_win.
-  void inflateEntering(const Vec3i& c, const IndexBox& old_win, const IndexBox& new_win);
-  void clearBox(const IndexBox& b);
+  template <class Fn>
+  void forEachOccupiedInRun(std::size_t addr, std::size_t len, const Vec3i& first, Fn&& fn) const;
+  void clearRun(std::size_t addr, std::size_t len);
 
   SlidingIndex index_;
   double inflation_radius_m_ = 0.0;

@@ -28,11 +28,11 @@ struct SlidingMapConfig {
   double inflation_radius_m = 0.3;      // robot radius (m), [0, 2.4] and <= 25 cells
   double slide_threshold_m = 1.0;       // re-centre when the robot is farther than this from the
                                         // window centre (m), (0, half the smallest window edge]
-  int hits_to_occupy = 2;               // scans that must hit a cell before it is occupied, [1, 31]
+  int hits_to_occupy = 2;               // scans that must hit a cell before it is occupied, [1, 15]
   int misses_to_clear = 0;              // 0: no raycasting, cells leave only by sliding (default;
                                         // see README for the measured cost). > 0: a cell hit to
                                         // saturation is cleared after this many scans whose rays
-                                        // pass through it, [0, 32]
+                                        // pass through it, [0, 16]
   double min_range_m = 0.2;             // points closer to the sensor are dropped (m), [0, max_range_m)
   double max_range_m = 13.0;            // points farther are dropped (m), (0, 200]; the scan's own
                                         // max_range_m applies too when > 0
@@ -99,7 +99,8 @@ class SlidingMap {
  private:
   static constexpr std::uint8_t kHitFlag = 0x80;
   static constexpr std::uint8_t kMissFlag = 0x40;
-  static constexpr std::uint8_t kCountMask = 0x3F;
+  static constexpr std::uint8_t kStoredFlag = 0x20;  // the point store holds a point of this cell
+  static constexpr std::uint8_t kCountMask = 0x1F;
 
   void noteChange(const Vec3i& idx_g, bool was_occupied);
   SlideStats slideTo(const Vec3i& center_g);
@@ -112,6 +113,7 @@ class SlidingMap {
   std::vector<std::uint32_t> touched_;          // slots flagged by the current scan
   std::vector<Vec3f> store_batch_;
   LocalPointStore store_;
+  bool store_filter_ = false;                   // leaf == resolution: kStoredFlag pre-filter
   std::uint32_t seq_ = 0;
   bool positioned_ = false;
 };

@@ -31,11 +31,11 @@ struct TopologyConfig {
   double refine_range_m = 2.0;          // ray length limit, m, (0, 20]
   double refine_step_m = 0.1;           // ray marching step, m, (0, 1]
   // --- nodes ------------------------------------------------------------------------------
-  double merge_radius_m = 1.0;          // nearer than this to a node: merged, m, [0, 20]
+  double merge_radius_m = 1.5;          // nearer than this to a node: merged, m, [0, 20]
   double odom_spacing_m = 3.0;          // odometry node spacing along the flown path, m, (0, 100]
   // --- edges ------------------------------------------------------------------------------
   double connect_radius_m = 10.0;       // candidate neighbours of a new node, m, (0, 100]
-  std::size_t max_neighbors = 8;        // edges tried per new node (nearest first), [1, 256]
+  std::size_t max_neighbors = 6;        // edges tried per new node (nearest first), [1, 256]
   double k_rate = 1.5;                  // edge if path length <= k_rate x Euclidean, [1, 10]
   double max_edge_length_m = 6.0;       // longer edges are split by split nodes, m, (0, 100]
   double astar_step_m = 0.3;            // A* lattice step, m, (0, 2]
@@ -139,8 +139,8 @@ class TopologyCore {
   // Adds a-b, split into pieces of at most max_edge_length_m along `path`.
   void addSplitEdge(std::uint32_t a, std::uint32_t b, const std::vector<core::Vec3>& path, TopologyStats& st);
   [[nodiscard]] bool adjacent(std::uint32_t a, std::uint32_t b) const;
-  // True when the graph links a and b with a path of length <= bound (bounded Dijkstra).
-  [[nodiscard]] bool linkedWithin(std::uint32_t a, std::uint32_t b, double bound) const;
+  // Graph distances from a to every node within `bound` (bounded Dijkstra).
+  [[nodiscard]] std::unordered_map<std::uint32_t, double> distancesWithin(std::uint32_t a, double bound) const;
   [[nodiscard]] bool inBand(const core::Vec3& p) const { return p.z() >= cfg_.min_height_m && p.z() <= cfg_.max_height_m; }
   void maintain(const TopologyInput& in, const core::OccupancyQuery& map, TopologyStats& st);
   void addCandidate(const core::Vec3& p, const core::OccupancyQuery& map, TopologyStats& st,
@@ -163,6 +163,7 @@ class TopologyCore {
   std::unordered_map<CellKey, std::vector<std::uint32_t>> grid_;  // node hash, cells of merge/connect scale
   double cell_m_ = 2.0;
   std::unordered_set<std::uint32_t> seen_vcs_;
+  std::unordered_map<std::uint32_t, core::Vec3> offered_;  // FC id -> last viewpoint offered as a node
   std::optional<std::uint32_t> last_odom_;
   core::Vec3 last_robot_ = core::Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   std::vector<core::Vec3> trail_;  // flown polyline since the last odometry node
