@@ -128,7 +128,9 @@ Axes drawFrame(cv::Mat& img, cv::Rect panel, double x0, double x1, double y0, do
     text(img, l, {ax.area.x - 8 - ts.width, static_cast<int>(p.y) + ts.height / 2}, 0.42);
   }
   cv::rectangle(img, ax.area, kBlack, 1);
-  textCentered(img, title, {panel.x + panel.width / 2, panel.y + 18}, 0.62, kBlack, 2);
+  double title_scale = 0.62;
+  while (title_scale > 0.35 && textSize(title, title_scale, 2).width > panel.width - 20) title_scale -= 0.04;
+  textCentered(img, title, {panel.x + panel.width / 2, panel.y + 18}, title_scale, kBlack, 2);
   textCentered(img, xlabel, {ax.area.x + ax.area.width / 2, ax.area.y + ax.area.height + 40}, 0.5);
   textVertical(img, ylabel, {panel.x + 16, ax.area.y + ax.area.height / 2}, 0.5);
   return ax;

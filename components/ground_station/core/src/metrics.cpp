@@ -106,7 +106,7 @@ void MetricsAccumulator::onOdometry(const core::Odometry& odom) {
     const double speed = odom.velocity_w.norm();
     max_speed_ = std::max(max_speed_, speed);
     if (traj_.empty() || core::toSec(odom.stamp_ns - last_traj_ns_) >= cfg_.trajectory_sample_s) {
-      push(traj_, TrajectoryPoint{relTime(odom.stamp_ns), odom.pose_w.position, speed});
+      push(traj_, TrajectoryPoint{core::toSec(odom.stamp_ns), odom.pose_w.position, speed});
       last_traj_ns_ = odom.stamp_ns;
     }
   }
@@ -119,7 +119,7 @@ void MetricsAccumulator::onStats(const core::ComponentStats& st) {
     ++in_.stats_dropped_no_name;
     return;
   }
-  const double t = relTime(st.stamp_ns);
+  const double t = core::toSec(st.stamp_ns);
   for (const auto& stage : st.stages) {
     if (!std::isfinite(stage.mean_ms) || !std::isfinite(stage.p50_ms) || !std::isfinite(stage.p95_ms) ||
         !std::isfinite(stage.max_ms) || !std::isfinite(stage.last_ms) || stage.name.empty()) {
@@ -177,7 +177,7 @@ void MetricsAccumulator::recordTargetsPoint(core::TimeNs t) {
   const std::vector<core::TargetDetection> no_det;
   const TargetMatchResult m = matchTargets(truth_ ? truth_->targets : no_truth, targets_ ? targets_->targets : no_det,
                                            cfg_.match_tolerance_m);
-  push(targets_series_, TargetsFoundPoint{relTime(t), m.geometric, m.perceived});
+  push(targets_series_, TargetsFoundPoint{core::toSec(t), m.geometric, m.perceived});
 }
 
 void MetricsAccumulator::onGroundTruth(const core::GroundTruth& truth) {
@@ -200,7 +200,7 @@ void MetricsAccumulator::onGroundTruth(const core::GroundTruth& truth) {
   for (const auto& t : truth.targets) geo += t.seen ? 1 : 0;
   if (coverage_series_.empty() || core::toSec(truth.stamp_ns - last_series_ns_) >= cfg_.series_sample_s ||
       geo != prev_geo) {
-    push(coverage_series_, ValuePoint{relTime(truth.stamp_ns), truth.coverage});
+    push(coverage_series_, ValuePoint{core::toSec(truth.stamp_ns), truth.coverage});
     recordTargetsPoint(truth.stamp_ns);
     last_series_ns_ = truth.stamp_ns;
   }
@@ -332,11 +332,22 @@ RunMetrics MetricsAccumulator::snapshot(core::TimeNs now_ns) const {
   }
   r.coverage_series = coverage_series_;
   r.targets_series = targets_series_;
+  // Series are stored on absolute mission time; the report uses time since the start.
+  const double t0 = (have_mission_ && mission_.started_ns != 0) ? core::toSec(mission_.started_ns) : 0.0;
+  for (auto& p : r.trajectory) p.t_s -= t0;
+  for (auto& p : r.coverage_series) p.t_s -= t0;
+  for (auto& p : r.targets_series) p.t_s -= t0;
+  for (auto& s : r.stages)
+    for (auto& p : s.series) p.t_s -= t0;
 
   // Memory.
-  for (const auto& [key, s] : structures_) r.structures.push_back(s);
+  for (const auto& [key, s] : structures_) {
+    r.structures.push_back(s);
+    for (auto& p : r.structures.back().series) p.t_s -= t0;
+  }
   for (const auto& [key, p] : processes_) {
     r.processes.push_back(p);
+    for (auto& v : r.processes.back().series) v.t_s -= t0;
     r.process_rss_total_peak_bytes += p.peak_rss_bytes;
   }
   for (const auto& col : cfg_.memory_columns) {

@@ -203,7 +203,7 @@ cv::Mat plotMemory(const RunMetrics& m, cv::Size size) {
 cv::Mat plotStageTiming(const StageSummary& s, cv::Size size, int bins) {
   cv::Mat img = blank(size);
   const int w = size.width / 2;
-  const std::string name = s.component + " / " + s.stage + (s.column.empty() ? "" : " [" + s.column + "]");
+  const std::string name = s.stage + " [" + s.component + "]";
 
   // Histogram of sampled per-update times.
   std::vector<double> v;
@@ -224,8 +224,9 @@ cv::Mat plotStageTiming(const StageSummary& s, cv::Size size, int bins) {
     ++counts[static_cast<std::size_t>(b)];
   }
   const int cmax = counts.empty() ? 1 : std::max(1, *std::max_element(counts.begin(), counts.end()));
-  const chart::Axes ax = chart::drawFrame(img, left, lo, hi, 0.0, cmax * 1.12,
-                                          "Histogram: " + name + " (" + std::to_string(v.size()) + " samples)",
+  const double half_bin = 0.5 * (hi - lo) / std::max(1, bins);
+  const chart::Axes ax = chart::drawFrame(img, left, std::max(0.0, lo - half_bin), hi + half_bin, 0.0, cmax * 1.12,
+                                          name + ": histogram (" + std::to_string(v.size()) + " samples)",
                                           "time per update (ms)", "samples");
   if (v.empty()) {
     chart::noData(img, ax, "no samples");
@@ -257,7 +258,7 @@ cv::Mat plotStageTiming(const StageSummary& s, cv::Size size, int bins) {
     mx.y.push_back(p.max_ms);
     mean.y.push_back(p.mean_ms);
   }
-  chart::lineChart(img, {w, 0, size.width - w, size.height}, {p50, p95, mx, mean}, "Over time: " + name,
+  chart::lineChart(img, {w, 0, size.width - w, size.height}, {mx, p95, p50, mean}, name + ": over time",
                    "mission time (s)", "time per update (ms)");
   return img;
 }

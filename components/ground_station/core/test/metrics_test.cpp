@@ -81,6 +81,14 @@ TEST(Metrics, MemoryTableIIIAndSafety) {
   EXPECT_FALSE(m.coverage_series.empty());
   EXPECT_EQ(m.targets_series.back().geometric, 3u);
   EXPECT_EQ(m.targets_series.back().perception, 2u);
+  // Every series on one time base: seconds since the mission start (stats from t = 0 s).
+  EXPECT_NEAR(m.structures[0].series.front().t_s, -5.0, 1e-9);
+  EXPECT_NEAR(m.structures[0].series.back().t_s, 65.0, 1e-9);
+  EXPECT_NEAR(m.processes[0].series[6].t_s, 1.0, 1e-9);
+  EXPECT_NEAR(m.stages[0].series.front().t_s, -5.0, 1e-9);
+  EXPECT_NEAR(m.coverage_series.front().t_s, 0.0, 1e-9);
+  EXPECT_NEAR(m.trajectory.front().t_s, 0.0, 1e-9);
+  EXPECT_NEAR(m.trajectory.back().t_s, 60.0, 1e-6);
 }
 
 TEST(Metrics, OnlySamplesInsideTheMissionAreIntegrated) {

@@ -91,7 +91,7 @@ struct MetricsConfig {
 };
 
 struct StageSeriesPoint {
-  double t_s = 0;          // mission time since start, s
+  double t_s = 0;          // mission time since the start, s (RunMetrics; negative before it)
   std::uint64_t count = 0; // cumulative over restarts
   double mean_ms = 0, p50_ms = 0, p95_ms = 0, max_ms = 0, last_ms = 0;
 };
@@ -108,6 +108,8 @@ struct StageSummary {
   std::vector<StageSeriesPoint> series;
 };
 
+// In RunMetrics every series time t_s is mission time since the mission start, s (negative
+// before it; absolute mission time when the mission never started).
 struct ValuePoint {
   double t_s = 0;
   double value = 0;
