@@ -117,10 +117,15 @@ void Context::publishAck(std::size_t handled) {
 }
 
 void Context::spin() {
+  if (loop_) spinWith(loop_);
+  else spinWith([this] { executor_.spinOnce(DDS_MSECS(100)); });
+}
+
+void Context::spinWith(const std::function<void()>& body) {
   g_executor = &executor_;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
-  executor_.spin();
+  while (!executor_.stopRequested()) body();
   stats_.setState(core::ComponentState::kStopping);
   for (auto& cb : shutdown_cbs_) cb();
   publishStats(now());

@@ -21,6 +21,22 @@ void LockstepCoordinator::drop(const std::string& participant) {
   seen_.erase(participant);
 }
 
+std::vector<std::string> LockstepCoordinator::laggards(std::uint64_t min_step, const dds::TopicSeqs& own) const {
+  std::vector<std::string> out;
+  for (const auto& p : participants_) {
+    LockstepCoordinator single({p});
+    if (auto it = seen_.find(p); it != seen_.end()) single.onAck(it->second.ack);
+    // Seqs written by everyone else count for this participant's readers.
+    dds::TopicSeqs others = own;
+    others.taken.clear();
+    for (const auto& q : participants_)
+      if (auto it = seen_.find(q); it != seen_.end())
+        for (const auto& w : it->second.ack.written) others.written[w.topic] = w.last_seq;
+    if (!single.quiescent(min_step, others)) out.push_back(p);
+  }
+  return out;
+}
+
 bool LockstepCoordinator::allJoined() const {
   return std::all_of(participants_.begin(), participants_.end(), [&](const std::string& p) {
     auto it = seen_.find(p);

@@ -38,6 +38,15 @@ TEST(Lockstep, OwnReadersCountToo) {
   EXPECT_TRUE(co.quiescent(1, sim));
 }
 
+TEST(Lockstep, LaggardsNameWhoBlocks) {
+  LockstepCoordinator co({"sliding_map", "frontier", "planner"});
+  dds::TopicSeqs sim;
+  sim.written["lidar/points"] = 2;
+  co.onAck(ack("sliding_map", 5, {{"map/update", 2}}, {{"lidar/points", 2}}));
+  co.onAck(ack("frontier", 5, {}, {{"map/update", 1}}));
+  EXPECT_EQ(co.laggards(5, sim), (std::vector<std::string>{"frontier", "planner"}));
+}
+
 TEST(Lockstep, DroppedParticipantNoLongerBlocksAndRejoins) {
   LockstepCoordinator co({"planner", "frontier"});
   dds::TopicSeqs sim;

@@ -1,1 +1,1 @@
-# node of sim
+slider_add_node(NAME slider_sim SOURCES sim_node.cpp DEPS sim_core)

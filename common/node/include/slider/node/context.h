@@ -93,6 +93,12 @@ class Context {
 
   // Runs the executor until stop; publishes final stats.
   void spin();
+  // Like spin(), but calls `body` in the loop instead of a plain executor wait (the
+  // simulator drives time itself). `body` must call executor().spinOnce() regularly.
+  void spinWith(const std::function<void()>& body);
+  [[nodiscard]] bool stopRequested() const { return executor_.stopRequested(); }
+  // Replaces the default loop body used by runNode (set from the node's constructor).
+  void setLoop(std::function<void()> body) { loop_ = std::move(body); }
 
  private:
   void publishStats(TimeNs now);
@@ -114,6 +120,7 @@ class Context {
   std::vector<std::function<void(const core::MissionCommand&)>> mission_cbs_;
   std::vector<std::function<void()>> shutdown_cbs_;
   std::uint64_t dropped_reported_ = 0;
+  std::function<void()> loop_;
   int exit_code_ = 0;
 };
 

@@ -25,6 +25,9 @@ class LockstepCoordinator {
   // See above. `own` are the coordinator process's own seqs. When not quiescent and
   // `waiting_for` is given, it names what is missing (for the timeout warning).
   [[nodiscard]] bool quiescent(std::uint64_t min_step, const dds::TopicSeqs& own, std::string* waiting_for = nullptr) const;
+  // Participants that block quiescence: no ack, an ack older than min_step, or a sample
+  // they have not taken.
+  [[nodiscard]] std::vector<std::string> laggards(std::uint64_t min_step, const dds::TopicSeqs& own) const;
   // Removes a participant (it stopped acking: it died or hangs); it is re-added by its next ack.
   void drop(const std::string& participant);
   [[nodiscard]] bool allJoined() const;
