@@ -1,0 +1,59 @@
+# Shared by the launch scripts: locating binaries and configs, the supervisor, cleanup.
+# shellcheck shell=bash
+
+SLIDER_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+: "${SLIDER_BIN_DIR:=$SLIDER_ROOT/build/release/bin}"
+: "${SLIDER_CONFIG_DIR:=$SLIDER_ROOT/config}"
+export SLIDER_CONFIG_DIR
+
+die() { echo "$(basename "$0"): error: $*" >&2; exit 2; }
+
+# dds_profile NAME -> sets CYCLONEDDS_URI to config/dds/NAME.xml (unless already set)
+dds_profile() {
+  local f="$SLIDER_CONFIG_DIR/dds/$1.xml"
+  [ -f "$f" ] || die "unknown DDS profile '$1' (no $f)"
+  export CYCLONEDDS_URI="${CYCLONEDDS_URI:-file://$f}"
+}
+
+SUPERVISED_PIDS=()
+# supervise NAME LOGDIR CMD...: runs CMD, restarting it when it exits non-zero (crash,
+# kill -9) until it exits 0 (mission over) or the run stops. Restarts are logged to
+# LOGDIR/restarts.log as "<unix time> <name> <exit code>".
+supervise() {
+  local name=$1 logdir=$2; shift 2
+  (
+    trap 'kill -TERM "$child" 2>/dev/null; wait "$child" 2>/dev/null; exit 0' TERM INT
+    local restarts=0
+    while :; do
+      "$@" >>"$logdir/$name.log" 2>&1 &
+      child=$!
+      echo "$child" >"$logdir/$name.pid"
+      wait "$child"; rc=$?
+      [ "$rc" -eq 0 ] && exit 0
+      [ -f "$logdir/.stopping" ] && exit 0
+      restarts=$((restarts + 1))
+      echo "$(date +%s) $name $rc" >>"$logdir/restarts.log"
+      echo "[supervisor] $name exited with $rc: restart #$restarts" >>"$logdir/$name.log"
+      if [ "$rc" -eq 2 ]; then  # start-up error (bad config): restarting will not help
+        echo "[supervisor] $name failed to start (exit 2): not restarting" >>"$logdir/$name.log"
+        exit 2
+      fi
+      sleep 0.5
+    done
+  ) &
+  SUPERVISED_PIDS+=($!)
+}
+
+stop_all() {
+  local logdir=$1
+  touch "$logdir/.stopping"
+  for p in "${SUPERVISED_PIDS[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+  local deadline=$((SECONDS + 5))
+  for p in "${SUPERVISED_PIDS[@]}"; do
+    while kill -0 "$p" 2>/dev/null && [ $SECONDS -lt $deadline ]; do sleep 0.1; done
+  done
+  # Anything still alive after 5 s is killed, children included.
+  for f in "$logdir"/*.pid; do [ -f "$f" ] && kill -KILL "$(cat "$f")" 2>/dev/null || true; done
+  for p in "${SUPERVISED_PIDS[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}

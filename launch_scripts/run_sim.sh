@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# Runs a whole simulated search on this host: the simulator, every onboard component and
+# the ground station, each in its own supervised process, on a private DDS domain.
+#
+#   launch_scripts/run_sim.sh [--world forest|garage|campus|file:PATH] [--seed N]
+#       [--mode lockstep|realtime|scaled:RATE] [--variant NAME] [--out DIR] [--run-id ID]
+#       [--domain N] [--time-limit S] [--no-perception] [--no-camera] [--dds PROFILE]
+#       [--set component.key=value ...]
+#
+# Output: runs/<run-id>/ (report.json, report.md, plots, logs/). Exit code: the ground
+# station's (0 = mission completed and report written).
+set -uo pipefail
+source "$(dirname "$0")/lib.sh"
+
+world=forest seed=1 mode=lockstep variant=slider out="$SLIDER_ROOT/runs" run_id="" domain="" time_limit=1800
+perception=1 camera=1 profile=loopback sets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --world) world=$2; shift 2 ;;
+    --seed) seed=$2; shift 2 ;;
+    --mode) mode=$2; shift 2 ;;
+    --variant) variant=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --run-id) run_id=$2; shift 2 ;;
+    --domain) domain=$2; shift 2 ;;
+    --time-limit) time_limit=$2; shift 2 ;;
+    --no-perception) perception=0; shift ;;
+    --no-camera) camera=0; perception=0; shift ;;
+    --dds) profile=$2; shift 2 ;;
+    --set) sets+=("$2"); shift 2 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    *) die "unknown option '$1' (see --help)" ;;
+  esac
+done
+
+[ -x "$SLIDER_BIN_DIR/slider_sim" ] || die "no binaries in $SLIDER_BIN_DIR (build first: scripts/build.sh)"
+case "$world" in
+  forest|garage|campus) world_sets=("sim.world.kind=$world") ;;
+  file:*) world_sets=("sim.world.kind=file" "sim.world.map_path=${world#file:}") ;;
+  *) die "--world: unknown world '$world'" ;;
+esac
+scenario_cfg=()
+scen_name=${world%%:*}
+[ -f "$SLIDER_CONFIG_DIR/scenarios/$scen_name.yaml" ] && scenario_cfg=(--config "$SLIDER_CONFIG_DIR/scenarios/$scen_name.yaml")
+variant_cfg=()
+if [ "$variant" != slider ]; then
+  [ -f "$SLIDER_CONFIG_DIR/variants/$variant.yaml" ] || die "--variant: no config/variants/$variant.yaml"
+  variant_cfg=(--config "$SLIDER_CONFIG_DIR/variants/$variant.yaml")
+fi
+
+onboard=(sliding_map frontier viewpoint topology planner)
+[ $perception -eq 1 ] && onboard+=(perception)
+clock_args=(--clock sim)
+case "$mode" in
+  lockstep) clock_args+=(--lockstep); mode_sets=("sim.clock.mode=lockstep") ;;
+  realtime) mode_sets=("sim.clock.mode=realtime") ;;
+  scaled:*) mode_sets=("sim.clock.mode=scaled" "sim.clock.rate=${mode#scaled:}") ;;
+  *) die "--mode: expected lockstep, realtime or scaled:RATE" ;;
+esac
+participants=$(IFS=,; echo "${onboard[*]}")
+
+[ -n "$run_id" ] || run_id="$(date +%Y%m%d-%H%M%S)-$world-$variant-s$seed"
+run_id=${run_id//[:\/]/_}
+run_dir="$out/$run_id"
+logdir="$run_dir/logs"
+mkdir -p "$logdir" || die "cannot create $logdir"
+[ -n "$domain" ] || domain=$(( (RANDOM % 100) + 100 ))
+export SLIDER_DOMAIN=$domain
+dds_profile "$profile"
+
+# Per-component overrides from --set (routed by their first key).
+sets_for() {
+  local c=$1 s
+  for s in "${sets[@]+"${sets[@]}"}"; do [ "${s%%.*}" = "$c" ] && printf -- '--set\0%s\0' "$s"; done
+}
+launch() {
+  local c=$1; shift
+  local extra=()
+  mapfile -d '' extra < <(sets_for "$c")
+  supervise "$c" "$logdir" "$SLIDER_BIN_DIR/slider_$c" "${clock_args[@]}" --config "$SLIDER_CONFIG_DIR/$c.yaml" \
+    "${scenario_cfg[@]+"${scenario_cfg[@]}"}" "${variant_cfg[@]+"${variant_cfg[@]}"}" "$@" "${extra[@]+"${extra[@]}"}"
+}
+
+cleanup() { stop_all "$logdir"; }
+trap 'echo "run_sim: interrupted, stopping"; cleanup; exit 130' INT TERM
+
+echo "run_sim: world=$world seed=$seed mode=$mode variant=$variant domain=$domain -> $run_dir"
+{
+  echo "world: $world"; echo "seed: $seed"; echo "mode: $mode"; echo "variant: $variant"; echo "domain: $domain"
+  echo "git_commit: $(git -C "$SLIDER_ROOT" rev-parse HEAD 2>/dev/null || echo unknown)"
+} >"$run_dir/run.yaml"
+
+launch ground_station --set "ground_station.run_dir=$run_dir" --set "ground_station.run_label=$variant" \
+  --set "ground_station.time_limit_s=$time_limit" --set "ground_station.world=$world" --set "ground_station.seed=$seed"
+for c in "${onboard[@]}"; do launch "$c"; done
+sim_sets=()
+for s in "${world_sets[@]}" "${mode_sets[@]}"; do sim_sets+=(--set "$s"); done
+sim_sets+=(--set "sim.world.seed=$seed" --set "sim.targets.seed=$((seed + 6))" --set "sim.lockstep.participants=[$participants]")
+[ $camera -eq 0 ] && sim_sets+=(--set "sim.camera.enabled=false")
+launch sim "${sim_sets[@]}"
+
+# The ground station decides when the mission is over; its exit ends the run.
+gs_pid=${SUPERVISED_PIDS[0]}
+wait "$gs_pid"; rc=$?
+cleanup
+if [ -f "$logdir/restarts.log" ]; then echo "run_sim: restarts:"; cat "$logdir/restarts.log"; fi
+if [ -f "$run_dir/report.md" ]; then
+  echo "run_sim: report: $run_dir/report.md"
+  sed -n '1,40p' "$run_dir/report.md"
+else
+  echo "run_sim: no report written (ground station exit $rc); see $logdir/"
+fi
+exit "$rc"
