@@ -6,6 +6,7 @@
 // structure for 30x30x8 m and 30x30x30 m windows.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -21,14 +22,22 @@
 
 using namespace slider;
 using namespace slider::sliding_map;
-using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
 namespace {
 
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+// Timings are THREAD CPU time (ms): the machine is shared by several builds at once, so wall
+// time mostly measures the scheduler. The flights also report their total wall time.
+struct CpuClock {
+  using time_point = double;
+  static double now() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+  }
+};
+double msSince(double t0) { return CpuClock::now() - t0; }
+using Clock = CpuClock;
 
 json summary(std::vector<double> v) {
   json j;
@@ -66,6 +75,7 @@ std::vector<Vec3> flightPath(int scans) {
 }
 
 json runFlight(const SlidingMapConfig& cfg, const std::vector<core::LidarScan>& scans, bool check_replica) {
+  const auto wall0 = std::chrono::steady_clock::now();
   SlidingMap map(cfg);
   map::GridReplica replica;
   std::vector<double> insert_ms, slide_ms, delta_ms, apply_ms, keyframe_ms, keyframe_apply_ms;
@@ -99,6 +109,8 @@ json runFlight(const SlidingMapConfig& cfg, const std::vector<core::LidarScan>& 
     }
   }
   json j;
+  j["wall_s_total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  j["timing"] = "thread CPU time, ms";
   j["scans"] = scans.size();
   j["points_per_scan_mean"] = static_cast<double>(used + dropped) / static_cast<double>(scans.size());
   j["points_used_total"] = used;

@@ -83,17 +83,14 @@ struct LocalPointStore::Impl {
 
   template <class Pred>
   std::size_t removeIf(Pred&& del) {
+    // sequential pass over the point array (cache friendly); hash erase only for deletions
     std::size_t n = 0;
-    for (auto it = voxels.begin(); it != voxels.end();) {
-      const std::uint32_t i = it->second;
-      if (del(pts[i])) {
-        alive[i] = 0;
-        if (tree) tree->removePoint(i);
-        it = voxels.erase(it);
-        ++n;
-      } else {
-        ++it;
-      }
+    for (std::uint32_t i = 0; i < pts.size(); ++i) {
+      if (alive[i] == 0 || !del(pts[i])) continue;
+      alive[i] = 0;
+      if (tree) tree->removePoint(i);
+      voxels.erase(voxelKey(pts[i], inv_leaf));
+      ++n;
     }
     deleted += n;
     if (deleted >= std::max(cfg.compact_min_deleted, voxels.size())) compact();
@@ -103,9 +100,10 @@ struct LocalPointStore::Impl {
   void compact() {
     std::vector<Vec3f> kept;
     kept.reserve(voxels.size());
-    for (auto& [key, i] : voxels) {
+    for (std::uint32_t i = 0; i < pts.size(); ++i) {
+      if (alive[i] == 0) continue;
+      voxels[voxelKey(pts[i], inv_leaf)] = static_cast<std::uint32_t>(kept.size());
       kept.push_back(pts[i]);
-      i = static_cast<std::uint32_t>(kept.size() - 1);
     }
     pts = std::move(kept);
     pts.shrink_to_fit();
