@@ -4,13 +4,14 @@
 //
 //   frontier_bench [--out DIR] [--scans N] [--record FILE] [--replay FILE] [--seed S]
 //
-// Default input: a synthetic forest-like flight (trees, boxes, walls, floor; 60 x 40 x 6 m),
+// Default input: a synthetic forest-like flight (trees, boxes, walls, floor, ceiling; 60 x 40 x 4 m),
 // MID360-like scans of ~20k points at 10 Hz, 2 m/s lawnmower path. --record writes those
 // scans to a scan log; --replay reads a recorded scan log (e.g. a simulator flight) instead.
 // The occupancy grid the detectors raycast on is built from the scans themselves (as the
 // sliding map would), with a 30 x 30 x 8 m window that follows the robot in 1 m steps.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -70,7 +71,7 @@ double distToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
 
 // The synthetic forest flight: scene + path + scans.
 std::vector<sf::ScanRecord> syntheticFlight(const Args& args, sc::Aabb& bounds) {
-  bounds = sc::Aabb{Vec3(-2, -2, -0.5), Vec3(62, 42, 6)};
+  bounds = sc::Aabb{Vec3(-2, -2, -0.5), Vec3(62, 42, 4.5)};
   sf::testing::SyntheticWorld world(bounds);
   const std::vector<Vec3> wps = {Vec3(3, 3, 1.5),  Vec3(57, 3, 1.5),  Vec3(57, 13, 1.5), Vec3(3, 13, 1.5),
                                  Vec3(3, 23, 1.5), Vec3(57, 23, 1.5), Vec3(57, 33, 1.5), Vec3(3, 33, 1.5)};
@@ -82,12 +83,13 @@ std::vector<sf::ScanRecord> syntheticFlight(const Args& args, sc::Aabb& bounds) 
   std::mt19937 rng(args.seed);
   std::uniform_real_distribution<double> ux(0, 60), uy(0, 40), ur(0.15, 0.5), u01(0, 1);
   world.addBox(Vec3(-2, -2, -0.5), Vec3(62, 42, 0.0));  // floor
+  world.addBox(Vec3(-2, -2, 4.0), Vec3(62, 42, 4.5));   // ceiling: the paper's scenes are 4 m tall
   int trees = 0;
   for (int tries = 0; trees < 170 && tries < 5000; ++tries) {
     const Vec3 c(ux(rng), uy(rng), 0);
     const double r = ur(rng);
     if (!clear_of_path(c, r + 1.2)) continue;
-    world.addCylinder(c.x(), c.y(), r, 0.0, 3.0 + 2.5 * u01(rng));
+    world.addCylinder(c.x(), c.y(), r, 0.0, 4.0);
     ++trees;
   }
   for (int b = 0, tries = 0; b < 20 && tries < 2000; ++tries) {
@@ -136,6 +138,12 @@ std::vector<sf::ScanRecord> syntheticFlight(const Args& args, sc::Aabb& bounds) 
   return out;
 }
 
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
 struct Summary {
   double mean = 0, stddev = 0, p50 = 0, p95 = 0, max = 0;
 };
@@ -172,7 +180,7 @@ struct Run {
     return c;
   }()) {}
   sf::FrontierDetector det;
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
   sf::FrontierMemory peak;
   double sum_updated = 0, sum_rem = 0, sum_hist = 0, sum_new = 0, sum_reset = 0, sum_raycasts = 0, sum_points = 0;
   std::size_t deltas = 0, nonfinite = 0;
@@ -225,10 +233,13 @@ int main(int argc, char** argv) {
       const Vec3 c = rec.body_pose_w.position.array().round().matrix();  // window moves in 1 m steps
       grid.centerWindow(c, window_size);
       for (Run* run : {&local, &global}) {
+        const double c0 = threadCpuMs();
         const auto t0 = std::chrono::steady_clock::now();
         const sf::FrontierUpdate up = run->det.processScan(rec.scan, grid);
         const auto t1 = std::chrono::steady_clock::now();
+        const double c1 = threadCpuMs();
         run->ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        run->cpu_ms.push_back(c1 - c0);
         const auto& st = up.stats;
         run->sum_points += static_cast<double>(st.input_points);
         run->sum_updated += static_cast<double>(st.updated_voxels);
@@ -259,7 +270,8 @@ int main(int argc, char** argv) {
     for (Run* run : {&local, &global}) {
       const bool is_local = run == &local;
       nlohmann::json r;
-      r["per_scan"] = toJson(summarize(run->ms));
+      r["per_scan_wall"] = toJson(summarize(run->ms));
+      r["per_scan_cpu"] = toJson(summarize(run->cpu_ms));  // thread CPU time: robust to a loaded machine
       r["memory_final"] = toJson(run->det.memory());
       r["memory_peak"] = toJson(run->peak);
       r["clusters_final"] = run->det.clusterCount();
@@ -276,7 +288,9 @@ int main(int argc, char** argv) {
       j[is_local ? "F_local" : "F_global"] = r;
     }
     const double p50l = summarize(local.ms).p50, p50g = summarize(global.ms).p50;
-    j["speedup_p50_global_over_local"] = p50l > 0 ? p50g / p50l : 0.0;
+    j["speedup_p50_wall_global_over_local"] = p50l > 0 ? p50g / p50l : 0.0;
+    const double c50l = summarize(local.cpu_ms).p50, c50g = summarize(global.cpu_ms).p50;
+    j["speedup_p50_cpu_global_over_local"] = c50l > 0 ? c50g / c50l : 0.0;
     std::filesystem::create_directories(args.out);
     const std::string path = (std::filesystem::path(args.out) / "frontier_bench.json").string();
     std::ofstream f(path);

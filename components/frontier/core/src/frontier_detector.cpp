@@ -36,7 +36,14 @@ FrontierDetector::FrontierDetector(const FrontierConfig& config)
       spec_{config.voxel_size_m},
       lidar_model_(config.lidar, 90.0),
       camera_model_(config.camera, config.camera_max_incidence_deg),
-      hist_(config.history_min_dist_m, config.history_min_angle_deg) {}
+      hist_(config.history_min_dist_m, config.history_min_angle_deg) {
+  const double nr = cfg_.cluster_neighbor_radius_m;
+  const int k = static_cast<int>(std::ceil(nr / spec_.size_m));
+  for (int dx = -k; dx <= k; ++dx)
+    for (int dy = -k; dy <= k; ++dy)
+      for (int dz = -k; dz <= k; ++dz)
+        if ((dx || dy || dz) && core::Vec3(dx, dy, dz).norm() * spec_.size_m <= nr + 1e-9) offsets_.emplace_back(dx, dy, dz);
+}
 
 // ------------------------------------------------------------------------------------------
 // Frames
@@ -484,12 +491,45 @@ void FrontierDetector::eraseCluster(std::uint32_t id, bool to_pending) {
 
 void FrontierDetector::ResetOldFrtCluster(const core::Aabb& b_upd, FrontierStats& st) {
   if (b_upd.empty()) return;
-  core::Aabb box = b_upd;
-  box.min.array() -= cfg_.cluster_neighbor_radius_m;
-  box.max.array() += cfg_.cluster_neighbor_radius_m;
   std::vector<std::uint32_t> reset;
-  for (const auto& [id, c] : clusters_) {
-    if (c.fc.box_w.intersects(box)) reset.push_back(id);
+  if (cfg_.single_update_box) {
+    core::Aabb box = b_upd;
+    box.min.array() -= cfg_.cluster_neighbor_radius_m;
+    box.max.array() += cfg_.cluster_neighbor_radius_m;
+    for (const auto& [id, c] : clusters_) {
+      if (c.fc.box_w.intersects(box)) reset.push_back(id);
+    }
+    for (auto it = pending_.begin(); it != pending_.end();) {
+      const core::Vec3 ctr = spec_.center(it->first);
+      if (box.contains(ctr)) {
+        box_.push_back(FrtVoxel{it->first, ctr, it->second.normal.cast<double>(), it->second.tier});
+        it = pending_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  } else {
+    // B_upd as the union of the new voxels' neighbourhoods; pending voxels are pulled in
+    // transitively (a small group grows into a cluster as its neighbours appear).
+    std::vector<VoxelKey> work;
+    work.reserve(frt_.size());
+    for (const FrtVoxel& f : frt_) work.push_back(f.key);
+    while (!work.empty()) {
+      const VoxelKey key = work.back();
+      work.pop_back();
+      const core::Vec3i ci = VoxelGridSpec::unpack(key);
+      for (const core::Vec3i& o : offsets_) {
+        const VoxelKey nk = VoxelGridSpec::pack(ci + o);
+        if (auto it = owner_.find(nk); it != owner_.end()) reset.push_back(it->second);
+        if (auto pit = pending_.find(nk); pit != pending_.end()) {
+          box_.push_back(FrtVoxel{nk, spec_.center(nk), pit->second.normal.cast<double>(), pit->second.tier});
+          pending_.erase(pit);
+          work.push_back(nk);
+        }
+      }
+    }
+    std::sort(reset.begin(), reset.end());
+    reset.erase(std::unique(reset.begin(), reset.end()), reset.end());
   }
   for (const std::uint32_t id : reset) {
     const Cluster& c = clusters_.at(id);
@@ -501,15 +541,6 @@ void FrontierDetector::ResetOldFrtCluster(const core::Aabb& b_upd, FrontierStats
     }
     eraseCluster(id, false);
     ++st.reset_clusters;
-  }
-  for (auto it = pending_.begin(); it != pending_.end();) {
-    const core::Vec3 ctr = spec_.center(it->first);
-    if (box.contains(ctr)) {
-      box_.push_back(FrtVoxel{it->first, ctr, it->second.normal.cast<double>(), it->second.tier});
-      it = pending_.erase(it);
-    } else {
-      ++it;
-    }
   }
   st.box_voxels = box_.size();
 }
@@ -572,10 +603,10 @@ void FrontierDetector::RecheckNearbyClusters(const SensorPoses& cur, const core:
     if (d < cfg_.history_min_dist_m && a < cfg_.history_min_angle_deg * M_PI / 180.0) return;
   }
   last_nearby_check_ = cur.body;
+  const core::Vec3& s = cur.camera.position;
+  const double r = cfg_.camera.good_range_m;
   for (const auto& [id, c] : clusters_) {
-    const bool cam = c.fc.type == core::FrontierType::kCamera;
-    const core::Vec3& s = cam ? cur.camera.position : cur.lidar.position;
-    const double r = cam ? cfg_.camera.good_range_m : cfg_.lidar.good_range_m;
+    if (c.fc.type != core::FrontierType::kCamera) continue;
     const core::Vec3 nearest = s.cwiseMax(c.fc.box_w.min).cwiseMin(c.fc.box_w.max);
     if ((nearest - s).squaredNorm() > r * r) continue;
     for (std::size_t i = 0; i < c.keys.size(); ++i) {
@@ -627,18 +658,25 @@ void FrontierDetector::ClusterFrt(FrontierStats& st) {
   std::sort(frt_.begin(), frt_.end(), [](const FrtVoxel& a, const FrtVoxel& b) { return a.key < b.key; });
   frt_.erase(std::unique(frt_.begin(), frt_.end(), [](const FrtVoxel& a, const FrtVoxel& b) { return a.key == b.key; }),
              frt_.end());
-  std::unordered_map<VoxelKey, std::uint32_t> index;
-  index.reserve(frt_.size() * 2);
-  for (std::uint32_t i = 0; i < frt_.size(); ++i) index.emplace(frt_[i].key, i);
+  // Flat open-addressing index key -> item (keys use 63 bits, so ~0 marks an empty slot).
+  constexpr VoxelKey kEmpty = ~VoxelKey{0};
+  std::size_t cap = 64;
+  while (cap < 2 * frt_.size()) cap <<= 1;
+  std::vector<std::pair<VoxelKey, std::uint32_t>> table(cap, {kEmpty, 0});
+  const std::size_t tmask = cap - 1;
+  for (std::uint32_t i = 0; i < frt_.size(); ++i) {
+    std::size_t h = mix64(frt_[i].key) & tmask;
+    while (table[h].first != kEmpty) h = (h + 1) & tmask;
+    table[h] = {frt_[i].key, i};
+  }
+  auto lookup = [&](VoxelKey key) -> std::int64_t {
+    for (std::size_t h = mix64(key) & tmask;; h = (h + 1) & tmask) {
+      if (table[h].first == key) return table[h].second;
+      if (table[h].first == kEmpty) return -1;
+    }
+  };
 
-  const double nr = cfg_.cluster_neighbor_radius_m;
-  const int k = static_cast<int>(std::ceil(nr / spec_.size_m));
-  std::vector<core::Vec3i> offsets;
-  for (int dx = -k; dx <= k; ++dx)
-    for (int dy = -k; dy <= k; ++dy)
-      for (int dz = -k; dz <= k; ++dz)
-        if ((dx || dy || dz) && core::Vec3(dx, dy, dz).norm() * spec_.size_m <= nr + 1e-9) offsets.emplace_back(dx, dy, dz);
-
+  const std::vector<core::Vec3i>& offsets = offsets_;
   const double cos_dev = std::cos(cfg_.cluster_max_normal_dev_deg * M_PI / 180.0);
   const double ext2 = cfg_.cluster_max_extent_m * cfg_.cluster_max_extent_m;
   // Seeds in order of local planarity (mean normal agreement with the neighbours, like
@@ -650,9 +688,9 @@ void FrontierDetector::ClusterFrt(FrontierStats& st) {
     double sum = 0;
     int cnt = 0;
     for (const core::Vec3i& o : offsets) {
-      auto it = index.find(VoxelGridSpec::pack(ci + o));
-      if (it == index.end()) continue;
-      sum += frt_[i].normal.dot(frt_[it->second].normal);
+      const std::int64_t j = lookup(VoxelGridSpec::pack(ci + o));
+      if (j < 0) continue;
+      sum += frt_[i].normal.dot(frt_[static_cast<std::size_t>(j)].normal);
       ++cnt;
     }
     agreement[i] = cnt > 0 ? sum / cnt + 1e-3 * std::min(cnt, 26) : -1.0;
@@ -677,16 +715,17 @@ void FrontierDetector::ClusterFrt(FrontierStats& st) {
       members.push_back(&cur);
       const core::Vec3i ci = VoxelGridSpec::unpack(cur.key);
       for (const core::Vec3i& o : offsets) {
-        auto it = index.find(VoxelGridSpec::pack(ci + o));
-        if (it == index.end() || visited[it->second]) continue;
-        const FrtVoxel& nb = frt_[it->second];
+        const std::int64_t j = lookup(VoxelGridSpec::pack(ci + o));
+        if (j < 0 || visited[static_cast<std::size_t>(j)]) continue;
+        const auto ju = static_cast<std::uint32_t>(j);
+        const FrtVoxel& nb = frt_[ju];
         if (nb.tier != seed.tier) continue;
         const double d = cfg_.cluster_lambda1 * (cur.center - nb.center).norm() - cfg_.cluster_lambda2 * cur.normal.dot(nb.normal);
         if (d > cfg_.cluster_threshold) continue;
         if (nb.normal.dot(seed.normal) < cos_dev) continue;
         if ((nb.center - seed.center).squaredNorm() > ext2) continue;
-        visited[it->second] = 1;
-        queue.push_back(it->second);
+        visited[ju] = 1;
+        queue.push_back(ju);
       }
     }
     if (static_cast<int>(members.size()) >= cfg_.min_cluster_voxels) {

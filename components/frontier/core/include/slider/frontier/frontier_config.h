@@ -53,14 +53,22 @@ struct FrontierConfig {
   // occupied cells (grid 0.1 m inside a 0.2 m voxel) do not count as an occluder.
   double occlusion_backoff_m = 0.25;     // m, [0, 2]
 
+  // ResetOldFrtCluster: which clusters a scan's new frontiers reset.
+  //   false (default): B_upd is the union of the new voxels' clustering neighbourhoods: a
+  //     cluster is reset when it holds a voxel within cluster_neighbor_radius_m of a new
+  //     frontier (exactly the clusters the new voxels could merge with).
+  //   true: the paper's single AABB B_upd of all new frontiers (grown by the neighbour
+  //     radius). With a 360 deg LiDAR that box spans the whole sensor range, so nearly every
+  //     cluster near the robot is reset on every scan (measured: ~120 resets per scan).
+  bool single_update_box = false;
   // ReCheckObservation: voxels of reset clusters within this distance of the robot are
   // re-evaluated (current pose with a raycast, plus history poses added since their last check).
   double recheck_radius_m = 12.0;        // m, [0, 100]
   // Extension to Alg. 1: whenever the robot has moved (history_min_dist_m / _angle_deg since
-  // the last time), voxels of clusters within good range of the current pose are re-checked
-  // in place against the current pose (raycast). This clears frontiers that the camera sees
-  // but the LiDAR's narrower vertical FoV never re-scans (e.g. a wall's foot close by), which
-  // Alg. 1 alone would keep forever. Clusters shrink (same id) instead of being reset.
+  // the last time), voxels of camera-frontier clusters within r_camera of the current pose
+  // are re-checked in place against the current camera pose (raycast). This clears frontiers
+  // that the camera sees but the LiDAR's narrower vertical FoV never re-scans (e.g. a wall's
+  // foot close by), which Alg. 1 alone would keep forever. Clusters shrink (same id).
   bool recheck_nearby_clusters = true;
 
   // ClusterFrt: region growing over frontier voxels with the normal-aware metric

@@ -179,6 +179,7 @@ class FrontierDetector {
     double s[3];   // sum of (p - centre)
     double ss[6];  // sum of outer products of (p - centre): xx xy xz yy yz zz
   };
+  std::vector<core::Vec3i> offsets_;                     // clustering neighbourhood (voxel offsets)
   std::vector<ScanCell> cells_;                          // open-addressing table of the scan
   std::vector<std::uint32_t> cell_gen_;
   std::uint32_t gen_ = 0;
