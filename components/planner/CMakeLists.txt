@@ -1,4 +1,7 @@
 add_subdirectory(core)
+if(SLIDER_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 if(NOT SLIDER_CORES_ONLY)
   add_subdirectory(node)
 endif()

@@ -1,0 +1,44 @@
+#pragma once
+// Open asymmetric TSP: visit every node once, starting at node 0, no return to the start.
+// cost(i, j) is the cost of going from i to j (need not equal cost(j, i)); infinite / very
+// large entries mark impossible transitions (they are kept finite internally).
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace slider::planner {
+
+struct AtspConfig {
+  // Largest node count (including the start) solved exactly with Held-Karp. Range [1, 16].
+  int exact_max_nodes = 13;
+  // Iterated-local-search restarts (double-bridge kick + local search) after the first local
+  // optimum. Range [0, 100000]. The number actually run is scaled down for large instances so
+  // that iterations * n stays <= ils_work_budget.
+  int ils_iterations = 300;
+  // Upper bound on ils_iterations * n (work budget for big instances). Range [1, 1e9].
+  long ils_work_budget = 20000;
+  // Longest segment moved by Or-opt. Range [1, 10].
+  int or_opt_max_len = 3;
+  // Seed of the deterministic RNG used by the kicks.
+  std::uint64_t seed = 42;
+  void validate() const;
+};
+
+struct AtspResult {
+  std::vector<int> order;   // node indices, order[0] == 0 (the start); empty for n == 0
+  double cost = 0.0;        // sum of cost(order[k], order[k+1])
+  bool exact = false;       // true when solved by Held-Karp
+  int local_search_moves = 0;
+  int ils_iterations_run = 0;
+};
+
+// Throws std::invalid_argument when the matrix is not square or holds NaN / negative costs.
+AtspResult solveOpenAtsp(const Eigen::MatrixXd& cost, const AtspConfig& cfg = {});
+
+// Exact Held-Karp (O(2^n n^2)); throws std::invalid_argument for n > 20.
+AtspResult solveOpenAtspExact(const Eigen::MatrixXd& cost);
+
+// Cost of an open path over the matrix.
+double openPathCost(const Eigen::MatrixXd& cost, const std::vector<int>& order);
+
+}  // namespace slider::planner

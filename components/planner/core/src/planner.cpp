@@ -1,0 +1,168 @@
+#include "slider/planner/planner.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace slider::planner {
+
+void PlannerConfig::validate() const {
+  selector.validate();
+  local.validate();
+  if (!(std::isfinite(replan_deviation_m) && replan_deviation_m > 0.0 && replan_deviation_m <= 10.0))
+    throw std::invalid_argument("PlannerConfig.replan_deviation_m must be in (0, 10]");
+  if (max_stuck_replans < 1 || max_stuck_replans > 1000)
+    throw std::invalid_argument("PlannerConfig.max_stuck_replans must be in [1, 1000]");
+}
+
+std::vector<Vec3> truncatePath(const std::vector<Vec3>& path_w, double length_m) {
+  std::vector<Vec3> out;
+  if (path_w.empty()) return out;
+  out.push_back(path_w.front());
+  double walked = 0.0;
+  for (std::size_t k = 1; k < path_w.size(); ++k) {
+    const double len = (path_w[k] - path_w[k - 1]).norm();
+    if (walked + len >= length_m) {
+      const double f = len > 0.0 ? (length_m - walked) / len : 0.0;
+      out.push_back(path_w[k - 1] + (path_w[k] - path_w[k - 1]) * f);
+      return out;
+    }
+    walked += len;
+    out.push_back(path_w[k]);
+  }
+  return out;
+}
+
+Planner::Planner(const PlannerConfig& cfg) : cfg_(cfg), selector_(cfg.selector), local_(cfg.local) { cfg_.validate(); }
+
+void Planner::reset() {
+  selector_.reset();
+  replans_ = failed_ = 0;
+  stuck_count_ = 0;
+}
+
+void Planner::validateInput(const PlannerInput& in, bool need_clusters) const {
+  if ((need_clusters && in.clusters == nullptr) || in.paths == nullptr || in.map == nullptr)
+    throw std::invalid_argument("Planner: clusters, paths and map are required inputs");
+  const auto& o = in.odometry;
+  if (!core::allFinite(o.pose_w.position) || !core::allFinite(o.pose_w.orientation.coeffs()) ||
+      !core::allFinite(o.velocity_w) || !core::allFinite(o.angular_velocity_b))
+    throw std::invalid_argument("Planner: odometry holds a non-finite value (position, orientation or velocity)");
+}
+
+PlanStart Planner::startState(const PlannerInput& in) const {
+  PlanStart s;
+  const auto& o = in.odometry;
+  s.position_w = o.pose_w.position;
+  s.velocity_w = o.velocity_w;
+  s.yaw_rad = o.pose_w.yaw();
+  s.yaw_rate = o.angular_velocity_b.z();
+  if (in.current != nullptr && !in.current->pieces.empty()) {
+    const double t = core::toSec(in.now_ns - in.current->start_time_ns);
+    if (t >= 0.0 && t <= in.current->duration()) {
+      const auto st = in.current->evaluate(in.now_ns);
+      if ((st.position - s.position_w).norm() < cfg_.replan_deviation_m && core::allFinite(st.position)) {
+        s.position_w = st.position;
+        s.velocity_w = st.velocity;
+        s.acceleration_w = st.acceleration;
+        s.yaw_rad = st.yaw;
+        s.yaw_rate = st.yaw_rate;
+      }
+    }
+  }
+  return s;
+}
+
+PlannerOutput Planner::planAlong(const PlannerInput& in, const PlanStart& s, const Vec3& goal_w, double goal_yaw,
+                                 PlannerOutput out) {
+  const GraphPath gp = in.paths->shortestPath(s.position_w, goal_w);
+  std::vector<Vec3> full = gp.found && gp.waypoints_w.size() >= 2 ? gp.waypoints_w : std::vector<Vec3>{s.position_w, goal_w};
+  full.front() = s.position_w;
+  // Pull the string from the robot: skip graph nodes behind it when a later waypoint inside
+  // the window is in inflated line of sight (the graph attaches the robot to a nearby node,
+  // which may lie behind it).
+  for (std::size_t j = full.size() - 1; j >= 2; --j) {
+    if (in.map->inWindow(full[j]) && (full[j] - s.position_w).norm() <= cfg_.local.horizon_m &&
+        in.map->lineFree(s.position_w, full[j], true)) {
+      full.erase(full.begin() + 1, full.begin() + static_cast<std::ptrdiff_t>(j));
+      break;
+    }
+  }
+  out.reference_w = truncatePath(full, cfg_.local.horizon_m);
+  LocalPlanResult lr = local_.plan(s, out.reference_w, goal_yaw, *in.map, in.now_ns, in.current);
+  out.trajectory = std::move(lr.trajectory);
+  out.local = lr.stats;
+  out.local_success = lr.success;
+  out.braking = lr.braking;
+  out.guide_path_w = std::move(lr.guide_path_w);
+  out.corridor = std::move(lr.corridor);
+  out.status.has_goal = true;
+  out.status.goal_w = goal_w;
+  out.status.goal_yaw_rad = goal_yaw;
+  const bool no_progress = lr.success && !lr.stats.guide_reached_goal &&
+                           out.guide_path_w.size() >= 2 &&
+                           (out.guide_path_w.back() - s.position_w).norm() < cfg_.local.min_plan_dist_m;
+  if (!lr.success || no_progress) {
+    ++failed_;
+    out.status.state = core::PlannerState::kStuck;
+    out.status.detail = std::string(toString(lr.stats.failure)) + ": " + lr.stats.detail;
+  } else {
+    out.status.state = core::PlannerState::kExploring;
+    out.status.detail = out.selection.detail + (lr.stats.detail.empty() ? "" : "; " + lr.stats.detail);
+  }
+  return out;
+}
+
+PlannerOutput Planner::replan(const PlannerInput& in) {
+  validateInput(in, true);
+  ++replans_;
+  PlannerOutput out;
+  const PlanStart s = startState(in);
+  out.selection = selector_.select(s.position_w, s.velocity_w, s.yaw_rad, *in.clusters, *in.paths);
+  out.status.stamp_ns = in.now_ns;
+  out.status.tour = out.selection.tour;
+  out.status.remaining_frontier_clusters = out.selection.remaining_frontier_clusters;
+  if (out.selection.finished || !out.selection.has_goal) {
+    LocalPlanResult br = local_.brake(s, in.current, *in.map, in.now_ns);
+    out.trajectory = std::move(br.trajectory);
+    out.local = br.stats;
+    out.braking = true;
+    out.status.state = out.selection.finished ? core::PlannerState::kFinished : core::PlannerState::kIdle;
+    out.status.detail = out.selection.detail;
+  } else {
+    out.status.goal_cluster_id = out.selection.goal.vc_id;
+    out = planAlong(in, s, out.selection.goal.position_w, out.selection.goal.yaw_rad, std::move(out));
+    const std::uint32_t fid = out.selection.goal.frontier_id;
+    if (out.status.state == core::PlannerState::kStuck) {
+      stuck_count_ = (stuck_goal_ == fid) ? stuck_count_ + 1 : 1;
+      stuck_goal_ = fid;
+      if (stuck_count_ >= cfg_.max_stuck_replans) {
+        selector_.abandonGoal();
+        stuck_count_ = 0;
+        out.status.detail += "; goal abandoned after repeated stuck replans";
+      }
+    } else {
+      stuck_count_ = 0;
+    }
+  }
+  out.trajectory.id = next_id_++;
+  out.status.replans = replans_;
+  out.status.failed_replans = failed_;
+  return out;
+}
+
+PlannerOutput Planner::planToGoal(const PlannerInput& in, const Vec3& goal_w, double goal_yaw_rad) {
+  validateInput(in, false);
+  if (!core::allFinite(goal_w) || !std::isfinite(goal_yaw_rad))
+    throw std::invalid_argument("Planner::planToGoal: goal position or yaw is not finite");
+  ++replans_;
+  PlannerOutput out;
+  out.status.stamp_ns = in.now_ns;
+  out = planAlong(in, startState(in), goal_w, goal_yaw_rad, std::move(out));
+  if (out.status.state == core::PlannerState::kExploring) out.status.state = core::PlannerState::kReturning;
+  out.trajectory.id = next_id_++;
+  out.status.replans = replans_;
+  out.status.failed_replans = failed_;
+  return out;
+}
+
+}  // namespace slider::planner

@@ -1,0 +1,210 @@
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <map>
+#include <random>
+
+#include "slider/planner/local_planner.h"
+#include "test_grid.h"
+
+using namespace slider;
+using namespace slider::planner;
+using slider::planner::testutil::TestGrid;
+
+namespace {
+
+struct DenseResult { bool collision = false; double vmax = 0, amax = 0, wmax = 0; };
+
+// Independent dense check (every 10 ms and the end point) against the map and limits.
+DenseResult denseCheck(const core::Trajectory& t, const core::OccupancyQuery& map) {
+  DenseResult r;
+  const double D = t.duration();
+  for (double s = 0.0;; s += 0.01) {
+    const double ss = std::min(s, D);
+    const auto st = t.evaluateLocal(ss);
+    r.collision |= map.isInflated(st.position);
+    r.vmax = std::max(r.vmax, st.velocity.norm());
+    r.amax = std::max(r.amax, st.acceleration.norm());
+    r.wmax = std::max(r.wmax, std::abs(st.yaw_rate));
+    if (ss >= D) break;
+  }
+  return r;
+}
+
+TestGrid openGrid() {
+  TestGrid g(Vec3(-20, -20, -2), Vec3(20, 20, 6), 0.1);
+  g.inflate(0.3);
+  g.setWindow(Vec3(0, 0, 1), Vec3(15, 15, 3));
+  return g;
+}
+
+}  // namespace
+
+TEST(MinJerk, MeetsBoundaryConditionsAndIsContinuous) {
+  std::vector<Vec3> w{Vec3(0, 0, 0), Vec3(1, 2, 0), Vec3(3, 2, 1), Vec3(4, 0, 1)};
+  std::vector<double> T{1.0, 0.8, 1.2};
+  const Vec3 v0(1, 0, 0), a0(0, 0.5, 0);
+  const auto pcs = solveMinJerk(w, T, v0, a0, Vec3::Zero(), Vec3::Zero());
+  core::Trajectory tr;
+  tr.pieces = pcs;
+  auto s0 = tr.evaluateLocal(0.0);
+  EXPECT_TRUE(s0.position.isApprox(w[0]));
+  EXPECT_TRUE(s0.velocity.isApprox(v0));
+  EXPECT_TRUE(s0.acceleration.isApprox(a0));
+  const auto se = tr.evaluateLocal(tr.duration() - 1e-9);
+  EXPECT_LT((se.position - w[3]).norm(), 1e-6);
+  EXPECT_LT(se.velocity.norm(), 1e-6);
+  double t = 0.0;
+  for (std::size_t k = 0; k + 1 < pcs.size(); ++k) {
+    t += T[k];
+    const auto a = tr.evaluateLocal(t - 1e-7), b = tr.evaluateLocal(t + 1e-7);
+    EXPECT_LT((a.position - w[k + 1]).norm(), 1e-5);
+    EXPECT_LT((a.velocity - b.velocity).norm(), 1e-4);
+    EXPECT_LT((a.acceleration - b.acceleration).norm(), 1e-3);
+  }
+  EXPECT_THROW(solveMinJerk(w, {1.0}, v0, a0, v0, a0), std::invalid_argument);
+  EXPECT_THROW(solveMinJerk(w, {1.0, 0.0, 1.0}, v0, a0, v0, a0), std::invalid_argument);
+}
+
+TEST(LocalPlanner, FreeSpaceReachesGoalWithinLimits) {
+  TestGrid g = openGrid();
+  LocalPlanner lp;
+  PlanStart s;
+  s.position_w = Vec3(0, 0, 1);
+  const auto r = lp.plan(s, {Vec3(0, 0, 1), Vec3(8, 3, 1)}, 1.0, g, 0);
+  ASSERT_TRUE(r.success) << r.stats.detail;
+  const auto end = r.trajectory.evaluateLocal(r.trajectory.duration());
+  EXPECT_LT((end.position - Vec3(8, 3, 1)).norm(), 1e-3);
+  EXPECT_NEAR(core::wrapAngle(end.yaw - 1.0), 0.0, 0.05);
+  const auto d = denseCheck(r.trajectory, g);
+  EXPECT_FALSE(d.collision);
+  EXPECT_LE(d.vmax, 5.0 + 1e-3);
+  EXPECT_LE(d.amax, 5.0 + 1e-3);
+  EXPECT_LE(d.wmax, 1.5 + 1e-3);
+  EXPECT_GT(d.vmax, 2.0);  // it actually moves briskly
+}
+
+TEST(LocalPlanner, GoalOutsideWindowProjectedAlongReference) {
+  TestGrid g = openGrid();
+  g.setWindow(Vec3(0, 0, 1), Vec3(5, 5, 3));
+  LocalPlanner lp;
+  bool reaches = true;
+  const Vec3 lg = lp.localGoal({Vec3(0, 0, 1), Vec3(3, 0, 1), Vec3(3, 20, 1)}, g, &reaches);
+  EXPECT_FALSE(reaches);
+  EXPECT_NEAR(lg.x(), 3.0, 1e-9);
+  EXPECT_LE(lg.y(), 4.0 + 1e-9);
+  EXPECT_GT(lg.y(), 3.5);
+}
+
+TEST(LocalPlanner, RandomObstacleFieldsNeverCollideNorExceedLimits) {
+  int successes = 0, plans = 0;
+  std::map<std::string, int> failures;
+  for (int seed = 0; seed < 12; ++seed) {
+    std::mt19937 rng(static_cast<unsigned>(seed));
+    TestGrid g(Vec3(-2, -12, -1), Vec3(30, 12, 4), 0.1);
+    const Vec3 start(0, 0, 1), goal(26, 0, 1);
+    testutil::addForest(g, Vec3(2, -11, -1), Vec3(28, 11, 4), 90, 0.6, rng, {start, goal}, 1.0);
+    g.inflate(0.3);
+    LocalPlanner lp;
+    // Closed loop: perfect tracking, replan every 0.1 s from the current trajectory state.
+    PlanStart s;
+    s.position_w = start;
+    core::Trajectory cur;
+    core::TimeNs now = 0;
+    for (int step = 0; step < 120; ++step) {
+      g.setWindow(s.position_w, Vec3(10, 10, 2.5));
+      const auto r = lp.plan(s, {s.position_w, goal}, 0.0, g, now, cur.pieces.empty() ? nullptr : &cur);
+      ++plans;
+      successes += r.success;
+      if (!r.success) ++failures[std::string(toString(r.stats.failure)) + ": " + r.stats.detail.substr(0, 60)];
+      ASSERT_FALSE(r.trajectory.pieces.empty());
+      const auto d = denseCheck(r.trajectory, g);
+      ASSERT_FALSE(d.collision) << "seed " << seed << " step " << step << " " << r.stats.detail;
+      ASSERT_LE(d.vmax, 5.0 * 1.001) << "seed " << seed;
+      ASSERT_LE(d.amax, 5.0 * 1.001) << "seed " << seed;
+      ASSERT_LE(d.wmax, 1.5 * 1.001) << "seed " << seed;
+      cur = r.trajectory;
+      now += core::fromSec(0.1);
+      const auto st = cur.evaluate(now);
+      s.position_w = st.position;
+      s.velocity_w = st.velocity;
+      s.acceleration_w = st.acceleration;
+      s.yaw_rad = st.yaw;
+      s.yaw_rate = st.yaw_rate;
+      if ((s.position_w - goal).norm() < 0.3) break;
+    }
+    EXPECT_LT((s.position_w - goal).norm(), 0.5) << "seed " << seed << " did not arrive";
+  }
+  for (const auto& [why, n] : failures) std::cout << "  failed plans: " << n << " x " << why << "\n";
+  // Failed plans brake and replan (by design); most plans must succeed.
+  EXPECT_GT(successes, plans * 3 / 4);
+}
+
+TEST(LocalPlanner, BrakesWhenThePathIsFullyBlocked) {
+  TestGrid g = openGrid();
+  g.setWindow(Vec3(0, 0, 1), Vec3(10, 10, 3));
+  // A wall across the whole window at x = 6.
+  g.addBox(Vec3(6, -15, -2), Vec3(6.3, 15, 6));
+  g.inflate(0.3);
+  LocalPlanner lp;
+  PlanStart s;
+  s.position_w = Vec3(0, 0, 1);
+  s.velocity_w = Vec3(3, 0, 0);
+  const auto r = lp.plan(s, {Vec3(0, 0, 1), Vec3(9, 0, 1)}, 0.0, g, 0);
+  EXPECT_FALSE(r.success);
+  EXPECT_TRUE(r.braking);
+  EXPECT_EQ(r.stats.failure, LocalFailure::kNoGuidePath);
+  const auto d = denseCheck(r.trajectory, g);
+  EXPECT_FALSE(d.collision);
+  EXPECT_LE(d.amax, 5.0 + 1e-3);
+  const auto end = r.trajectory.evaluateLocal(r.trajectory.duration() - 1e-9);
+  EXPECT_LT(end.velocity.norm(), 1e-3);
+  EXPECT_LT(end.position.x(), 5.7);
+  EXPECT_GT(end.position.x(), 0.5);  // it brakes forward, it does not jump back
+}
+
+TEST(LocalPlanner, NeverReturnsACollidingTrajectoryEvenWhenBrakingCannotAvoidIt) {
+  TestGrid g = openGrid();
+  g.addBox(Vec3(1.2, -15, -2), Vec3(1.5, 15, 6));
+  g.inflate(0.3);
+  LocalPlanner lp;
+  PlanStart s;
+  s.position_w = Vec3(0, 0, 1);
+  s.velocity_w = Vec3(5, 0, 0);  // stop distance > 0.6 m: braking straight would collide
+  const auto r = lp.plan(s, {Vec3(0, 0, 1), Vec3(9, 0, 1)}, 0.0, g, 0);
+  EXPECT_FALSE(r.success);
+  EXPECT_FALSE(denseCheck(r.trajectory, g).collision);
+}
+
+TEST(LocalPlanner, IsBlockedDetectsNewObstacles) {
+  TestGrid g = openGrid();
+  LocalPlanner lp;
+  PlanStart s;
+  s.position_w = Vec3(0, 0, 1);
+  const auto r = lp.plan(s, {Vec3(0, 0, 1), Vec3(10, 0, 1)}, 0.0, g, 0);
+  ASSERT_TRUE(r.success);
+  EXPECT_FALSE(lp.isBlocked(r.trajectory, g, 0));
+  TestGrid g2 = openGrid();
+  g2.addBox(Vec3(6, -1, 0), Vec3(6.5, 1, 2));
+  g2.inflate(0.3);
+  EXPECT_TRUE(lp.isBlocked(r.trajectory, g2, 0));
+  // Once past the obstacle the remaining part is free.
+  EXPECT_FALSE(lp.isBlocked(r.trajectory, g2, r.trajectory.start_time_ns + core::fromSec(r.trajectory.duration())));
+}
+
+TEST(LocalPlanner, BadInputRejected) {
+  TestGrid g = openGrid();
+  LocalPlanner lp;
+  PlanStart s;
+  s.position_w = Vec3(std::nan(""), 0, 1);
+  EXPECT_THROW(lp.plan(s, {Vec3(1, 0, 1)}, 0.0, g, 0), std::invalid_argument);
+  s.position_w = Vec3(0, 0, 1);
+  EXPECT_THROW(lp.plan(s, {Vec3(1, std::nan(""), 1)}, 0.0, g, 0), std::invalid_argument);
+  EXPECT_THROW(lp.plan(s, {Vec3(1, 0, 1)}, std::nan(""), g, 0), std::invalid_argument);
+  LocalPlannerConfig bad;
+  bad.v_max = -1;
+  EXPECT_THROW(LocalPlanner{bad}, std::invalid_argument);
+  bad = {};
+  bad.check_dt_s = 0.0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}

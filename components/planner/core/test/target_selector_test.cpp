@@ -1,0 +1,195 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "slider/planner/target_selector.h"
+
+using namespace slider;
+using namespace slider::planner;
+
+namespace {
+
+// Straight-line lengths (an empty graph: direct links only).
+class EuclidPaths final : public GraphPathProvider {
+ public:
+  GraphPath shortestPath(const Vec3& a, const Vec3& b) const override {
+    return GraphPath{true, (b - a).norm(), {a, b}};
+  }
+};
+
+core::ViewpointCluster vc(std::uint32_t id, std::vector<std::pair<Vec3, double>> vps, std::uint32_t first_fc) {
+  core::ViewpointCluster c;
+  c.id = id;
+  Vec3 sum = Vec3::Zero();
+  for (std::size_t k = 0; k < vps.size(); ++k) {
+    core::Viewpoint v;
+    v.position_w = vps[k].first;
+    v.yaw_rad = vps[k].second;
+    v.cluster_id = first_fc + static_cast<std::uint32_t>(k);
+    v.gain = 10;
+    c.viewpoints.push_back(v);
+    c.frontier_ids.push_back(v.cluster_id);
+    sum += v.position_w;
+  }
+  c.center_w = sum / static_cast<double>(std::max<std::size_t>(1, vps.size()));
+  return c;
+}
+
+}  // namespace
+
+TEST(TargetSelector, FinishedWhenNothingLeft) {
+  TargetSelector sel;
+  core::ViewpointClusterSet set;
+  const auto r = sel.select(Vec3::Zero(), Vec3::Zero(), 0.0, set, EuclidPaths{});
+  EXPECT_TRUE(r.finished);
+  EXPECT_FALSE(r.has_goal);
+  EXPECT_EQ(r.remaining_frontier_clusters, 0u);
+}
+
+TEST(TargetSelector, TourDiffersFromGreedyOnALine) {
+  // Robot at 0; one VC behind at x=-4, four ahead at 3.5, 7, 10.5, 14. Greedy takes the
+  // nearest (3.5) and must come back; the tour goes to -4 first.
+  core::ViewpointClusterSet set;
+  set.clusters.push_back(vc(1, {{Vec3(-4, 0, 1), M_PI}}, 100));
+  for (int k = 0; k < 4; ++k) set.clusters.push_back(vc(2 + k, {{Vec3(3.5 * (k + 1), 0, 1), 0.0}}, 200 + k * 10));
+  TargetSelectorConfig cfg;
+  cfg.w_yaw = 0.0;
+  TargetSelector tour(cfg);
+  const auto rt = tour.select(Vec3(0, 0, 1), Vec3::Zero(), 0.0, set, EuclidPaths{});
+  ASSERT_TRUE(rt.has_goal);
+  EXPECT_EQ(rt.goal.vc_id, 1u);
+  EXPECT_EQ(rt.tour, (std::vector<std::uint32_t>{1, 2, 3, 4, 5}));
+  cfg.mode = SelectionMode::kGreedyNearest;
+  TargetSelector greedy(cfg);
+  const auto rg = greedy.select(Vec3(0, 0, 1), Vec3::Zero(), 0.0, set, EuclidPaths{});
+  ASSERT_TRUE(rg.has_goal);
+  EXPECT_EQ(rg.goal.vc_id, 2u);
+}
+
+TEST(TargetSelector, GraphCostBeatsEuclideanProximity) {
+  // VC A is 3 m away in a straight line but 30 m by the graph (a wall); B is 6 m away.
+  core::ViewpointClusterSet set;
+  set.clusters.push_back(vc(1, {{Vec3(3, 0, 1), 0.0}}, 10));
+  set.clusters.push_back(vc(2, {{Vec3(0, 6, 1), 0.0}}, 20));
+  FunctionPathProvider paths([](const Vec3& a, const Vec3& b) {
+    const bool crosses = (a.x() < 1.5) != (b.x() < 1.5);
+    const double len = (b - a).norm() * (crosses ? 10.0 : 1.0);
+    return GraphPath{true, len, {a, b}};
+  });
+  TargetSelectorConfig cfg;
+  cfg.w_yaw = 0.0;
+  TargetSelector sel(cfg);
+  const auto r = sel.select(Vec3(0, 0, 1), Vec3::Zero(), 0.0, set, paths);
+  ASSERT_TRUE(r.has_goal);
+  EXPECT_EQ(r.goal.vc_id, 2u);
+}
+
+TEST(TargetSelector, OrdersViewpointsInsideTheFirstCluster) {
+  // One VC with three viewpoints on a line ahead, next VC further on: the goal is the
+  // nearest viewpoint, not the one closest to the VC centre.
+  core::ViewpointClusterSet set;
+  set.clusters.push_back(vc(1, {{Vec3(6, 0, 1), 0.0}, {Vec3(2, 0, 1), 0.0}, {Vec3(4, 0, 1), 0.0}}, 10));
+  set.clusters.push_back(vc(2, {{Vec3(20, 0, 1), 0.0}}, 20));
+  TargetSelector sel;
+  const auto r = sel.select(Vec3(0, 0, 1), Vec3::Zero(), 0.0, set, EuclidPaths{});
+  ASSERT_TRUE(r.has_goal);
+  EXPECT_EQ(r.goal.vc_id, 1u);
+  EXPECT_EQ(r.goal.frontier_id, 11u);
+  EXPECT_TRUE(r.goal.position_w.isApprox(Vec3(2, 0, 1)));
+}
+
+TEST(TargetSelector, NoFlipFlopBetweenEqualClusters) {
+  core::ViewpointClusterSet set;
+  set.clusters.push_back(vc(1, {{Vec3(-5, 0, 1), 0.0}}, 10));
+  set.clusters.push_back(vc(2, {{Vec3(5, 0, 1), 0.0}}, 20));
+  auto run = [&](double ratio) {
+    TargetSelectorConfig cfg;
+    cfg.w_yaw = 0.0;
+    cfg.hysteresis_ratio = ratio;
+    TargetSelector sel(cfg);
+    int changes = 0;
+    std::uint32_t last = 0;
+    for (int k = 0; k < 40; ++k) {
+      // Odometry noise alternately favouring either side by a few centimetres.
+      const Vec3 robot(k % 2 ? 0.05 : -0.05, 0, 1);
+      const auto r = sel.select(robot, Vec3::Zero(), 0.0, set, EuclidPaths{});
+      EXPECT_TRUE(r.has_goal);
+      if (k > 0 && r.goal.frontier_id != last) ++changes;
+      last = r.goal.frontier_id;
+    }
+    return changes;
+  };
+  EXPECT_EQ(run(0.8), 0);
+  // Without hysteresis the same situation does flip (shows the test can fail).
+  EXPECT_GT(run(1.0), 10);
+}
+
+TEST(TargetSelector, KeepsGoalUntilReachedOrGone) {
+  core::ViewpointClusterSet set;
+  set.clusters.push_back(vc(1, {{Vec3(4, 0, 1), 0.0}}, 10));
+  set.clusters.push_back(vc(2, {{Vec3(-6, 0, 1), 0.0}}, 20));
+  TargetSelectorConfig cfg;
+  cfg.w_yaw = 0.0;
+  TargetSelector sel(cfg);
+  auto r = sel.select(Vec3(0, 0, 1), Vec3::Zero(), 0.0, set, EuclidPaths{});
+  ASSERT_EQ(r.goal.frontier_id, 10u);
+  // Moving a little toward the other one does not switch (hysteresis).
+  r = sel.select(Vec3(-1.0, 0, 1), Vec3::Zero(), 0.0, set, EuclidPaths{});
+  EXPECT_EQ(r.goal.frontier_id, 10u);
+  EXPECT_TRUE(r.stats.kept_previous);
+  // Reached: the next goal is the other cluster even though FC 10 still exists.
+  r = sel.select(Vec3(3.9, 0, 1), Vec3::Zero(), 0.0, set, EuclidPaths{});
+  EXPECT_TRUE(r.stats.previous_reached);
+  EXPECT_EQ(r.goal.frontier_id, 20u);
+  // Its cluster disappears: a new goal.
+  set.clusters.pop_back();
+  set.clusters.push_back(vc(3, {{Vec3(8, 8, 1), 0.0}}, 30));
+  r = sel.select(Vec3(3.9, 0, 1), Vec3::Zero(), 0.0, set, EuclidPaths{});
+  EXPECT_TRUE(r.stats.previous_gone);
+  EXPECT_EQ(r.goal.frontier_id, 30u);
+}
+
+TEST(TargetSelector, DirectionPenaltyPrefersStraightAhead) {
+  core::ViewpointClusterSet set;
+  set.clusters.push_back(vc(1, {{Vec3(-5, 0, 1), 0.0}}, 10));
+  set.clusters.push_back(vc(2, {{Vec3(5.2, 0, 1), 0.0}}, 20));
+  TargetSelectorConfig cfg;
+  cfg.w_yaw = 0.0;
+  TargetSelector sel(cfg);
+  const auto r = sel.select(Vec3(0, 0, 1), Vec3(3, 0, 0), 0.0, set, EuclidPaths{});
+  EXPECT_EQ(r.goal.frontier_id, 20u);
+}
+
+TEST(TargetSelector, BadInputRejectedOrDropped) {
+  TargetSelector sel;
+  core::ViewpointClusterSet set;
+  set.clusters.push_back(vc(1, {{Vec3(std::nan(""), 0, 1), 0.0}, {Vec3(3, 0, 1), 0.0}}, 10));
+  EXPECT_THROW(sel.select(Vec3(std::nan(""), 0, 0), Vec3::Zero(), 0.0, set, EuclidPaths{}), std::invalid_argument);
+  EXPECT_THROW(sel.select(Vec3::Zero(), Vec3::Zero(), std::nan(""), set, EuclidPaths{}), std::invalid_argument);
+  const auto r = sel.select(Vec3::Zero(), Vec3::Zero(), 0.0, set, EuclidPaths{});
+  ASSERT_TRUE(r.has_goal);
+  EXPECT_EQ(r.goal.frontier_id, 11u);  // the NaN viewpoint was dropped
+  EXPECT_EQ(r.stats.viewpoints, 1);
+  TargetSelectorConfig bad;
+  bad.hysteresis_ratio = 1.5;
+  EXPECT_THROW(TargetSelector{bad}, std::invalid_argument);
+}
+
+TEST(TopoGraphPaths, DijkstraFollowsTheGraph) {
+  core::TopoGraph g;
+  g.nodes = {{1, Vec3(0, 0, 0), core::TopoNodeKind::kViewpoint}, {2, Vec3(0, 20, 0), core::TopoNodeKind::kViewpoint},
+             {3, Vec3(20, 20, 0), core::TopoNodeKind::kViewpoint}, {4, Vec3(20, 0, 0), core::TopoNodeKind::kViewpoint}};
+  g.edges = {{1, 2, 20.0}, {2, 3, 20.0}, {3, 4, 20.0}};
+  TopoGraphPathsConfig cfg;
+  cfg.attach_radius_m = 3.0;
+  TopoGraphPaths paths(g, nullptr, cfg);
+  const auto p = paths.shortestPath(Vec3(1, 0, 0), Vec3(19, 0, 0));
+  ASSERT_TRUE(p.found);
+  EXPECT_NEAR(p.length_m, 62.0, 1e-9);
+  ASSERT_EQ(p.waypoints_w.size(), 6u);
+  const auto L = paths.pathLengths({Vec3(1, 0, 0), Vec3(19, 0, 0)});
+  EXPECT_NEAR(L(0, 1), 62.0, 1e-9);
+  EXPECT_NEAR(paths.lengthsFrom(Vec3(1, 0, 0), {Vec3(19, 0, 0)})[0], 62.0, 1e-9);
+  g.edges.push_back({9, 1, 1.0});
+  EXPECT_THROW(TopoGraphPaths(g, nullptr, cfg), std::invalid_argument);
+}
