@@ -54,7 +54,7 @@ void MetricsConfig::validate() const {
 MetricsAccumulator::MetricsAccumulator(MetricsConfig config) : cfg_(std::move(config)) { cfg_.validate(); }
 
 double MetricsAccumulator::relTime(core::TimeNs t) const {
-  if (have_mission_ && mission_.started_ns != 0) return core::toSec(t - mission_.started_ns);
+  if (have_mission_ && mission_.state != core::MissionState::kWaiting) return core::toSec(t - mission_.started_ns);
   return core::toSec(t);
 }
 
@@ -221,7 +221,8 @@ void MetricsAccumulator::onTargets(const core::TargetList& targets) {
 
 LiveMetrics MetricsAccumulator::live() const {
   LiveMetrics l;
-  if (have_mission_ && mission_.started_ns != 0 && last_odom_) l.mission_time_s = std::max(0.0, relTime(last_odom_->stamp_ns));
+  if (have_mission_ && mission_.state != core::MissionState::kWaiting && last_odom_)
+    l.mission_time_s = std::max(0.0, relTime(last_odom_->stamp_ns));
   l.distance_m = distance_m_;
   if (last_odom_) l.speed_mps = last_odom_->velocity_w.norm();
   if (truth_) {
@@ -333,7 +334,7 @@ RunMetrics MetricsAccumulator::snapshot(core::TimeNs now_ns) const {
   r.coverage_series = coverage_series_;
   r.targets_series = targets_series_;
   // Series are stored on absolute mission time; the report uses time since the start.
-  const double t0 = (have_mission_ && mission_.started_ns != 0) ? core::toSec(mission_.started_ns) : 0.0;
+  const double t0 = (have_mission_ && mission_.state != core::MissionState::kWaiting) ? core::toSec(mission_.started_ns) : 0.0;
   for (auto& p : r.trajectory) p.t_s -= t0;
   for (auto& p : r.coverage_series) p.t_s -= t0;
   for (auto& p : r.targets_series) p.t_s -= t0;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <cstdlib>
 #include <sstream>
 #include <unistd.h>
 
@@ -17,8 +18,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+fs::path baseDir() { return fs::temp_directory_path() / ("gs_report_test_" + std::to_string(::getpid())); }
+
+// Removes the test output at the end unless SLIDER_KEEP_TEST_OUTPUT is set (to look at the plots).
+class CleanUp : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (std::getenv("SLIDER_KEEP_TEST_OUTPUT") == nullptr) fs::remove_all(baseDir());
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kCleanUp = ::testing::AddGlobalTestEnvironment(new CleanUp);
+
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gs_report_test_" + std::to_string(::getpid())) / name;
+  const fs::path d = baseDir() / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -11,7 +11,7 @@
 // id 3 0.3 m off (matched) -> 2 / 4 perceived.
 // Stats (1 Hz) from frontier ("frontier.detect": every update 4 or 6 ms alternately),
 // topology ("topology.update": mean 20 ms), viewpoint ("viewpoint.update": 30 ms),
-// planner ("planner.select": 14 ms), memory structures obs_map / hist_tree / ori_map.
+// planner ("planner.select": 14 ms), memory structures frontier.m_obs / t_hist / m_hist.
 #include <cmath>
 #include <vector>
 
@@ -90,7 +90,8 @@ inline core::ComponentStats stats(const std::string& component, double t_s, std:
     st.p95_ms = 6.0;
     st.max_ms = 6.0;
     st.last_ms = (n % 2 == 0) ? 4.0 : 6.0;
-    s.memory_bytes = {{"obs_map", 300000 + 1000 * n}, {"hist_tree", 400000 + 2000 * n}, {"ori_map", 500000}};
+    s.memory_bytes = {{"frontier.m_obs", 300000 + 1000 * n}, {"frontier.t_hist", 400000 + 2000 * n},
+                      {"frontier.m_hist", 500000}};
   } else if (component == "topology") {
     st.name = "topology.update";
     st.mean_ms = st.p50_ms = st.last_ms = 20.0;

@@ -22,13 +22,13 @@
 // (core::ComponentStats::memory_bytes entry) matches a column pattern when the pattern equals
 // its name or "<component>/<name>". Default:
 //
-//   | column     | structures matched                    | env |
-//   |------------|---------------------------------------|-----|
-//   | Obs. Map   | obs_map, observation_map              | yes |
-//   | Hist. Tree | hist_tree, history_tree               | yes |
-//   | Ori. Map   | ori_map, orientation_map              | yes |
-//   | Map Tree   | point_store, map_tree                 | no  |
-//   | Rog Map    | sliding_map, rog_map, grid            | no  |
+//   | column     | structures matched (docs/node_howto.md names) | env |
+//   |------------|-----------------------------------------------|-----|
+//   | Obs. Map   | frontier.m_obs    (M_obs)                     | yes |
+//   | Hist. Tree | frontier.t_hist   (T_hist)                    | yes |
+//   | Ori. Map   | frontier.m_hist   (M_hist)                    | yes |
+//   | Map Tree   | sliding_map.point_store                       | no  |
+//   | Rog Map    | sliding_map.grid                              | no  |
 //
 // Env. Total = sum of the env columns, Mem. Total = sum of all columns (as the paper), each
 // the sum of the per-structure peaks (an upper bound of the peak of the sum). The per-process
@@ -70,11 +70,11 @@ struct MetricsConfig {
                                             {"viewpoint.update", "can"},
                                             {"planner.select", "sel"},
                                             {"frontier.detect", "frontier"}};
-  std::vector<MemoryColumn> memory_columns = {{"Obs. Map", {"obs_map", "observation_map"}, true},
-                                              {"Hist. Tree", {"hist_tree", "history_tree"}, true},
-                                              {"Ori. Map", {"ori_map", "orientation_map"}, true},
-                                              {"Map Tree", {"point_store", "map_tree"}, false},
-                                              {"Rog Map", {"sliding_map", "rog_map", "grid"}, false}};
+  std::vector<MemoryColumn> memory_columns = {{"Obs. Map", {"frontier.m_obs"}, true},
+                                              {"Hist. Tree", {"frontier.t_hist"}, true},
+                                              {"Ori. Map", {"frontier.m_hist"}, true},
+                                              {"Map Tree", {"sliding_map.point_store"}, false},
+                                              {"Rog Map", {"sliding_map.grid"}, false}};
   // Perceived target counts when its id matches a truth target within this distance, m. (0, 100].
   double match_tolerance_m = 0.5;
   // An odometry step implying a higher speed is a jump (reset / teleport): not integrated,
