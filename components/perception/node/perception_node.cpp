@@ -23,43 +23,14 @@ namespace slider::perception {
 class PerceptionNode {
  public:
   explicit PerceptionNode(node::Context& ctx) : ctx_(ctx) {
-    auto c = ctx.config();
-    auto d = c.section("detector");
-    d.getChoice("family", det_cfg_.family, supportedTagFamilies());
-    d.get("tag_size_m", det_cfg_.tag_size_m, {1e-3, 100.0}, "m");
-    d.get("quad_decimate", det_cfg_.quad_decimate, {1.0, 16.0});
-    d.get("quad_sigma", det_cfg_.quad_sigma, {0.0, 10.0}, "px");
-    d.get("nthreads", det_cfg_.nthreads, {1, 64});
-    d.get("refine_edges", det_cfg_.refine_edges);
-    d.get("decode_sharpening", det_cfg_.decode_sharpening, {0.0, 10.0});
-    d.get("min_decision_margin", det_cfg_.min_decision_margin, {0.0, 1000.0});
-    d.get("max_hamming", det_cfg_.max_hamming, {0, 3});
-    d.get("max_pose_error", det_cfg_.max_pose_error, {0.0, 1e6}, "m^2");
+    // Absent sections keep the defaults. (common/node's Section::section() throws yaml-cpp's
+    // InvalidNode for a missing key, so only existing sections are opened.)
+    config::Config& doc = ctx.configDocument();
+    if (doc.root().has(ctx.name())) readConfig(ctx.config());
     det_cfg_.validate();
-
-    auto o = c.section("odometry");
-    std::uint32_t capacity = static_cast<std::uint32_t>(odom_cfg_.capacity);
-    double max_gap_s = core::toSec(odom_cfg_.max_gap_ns);
-    double end_tol_s = core::toSec(odom_cfg_.end_tolerance_ns);
-    o.get("capacity", capacity, {2u, 1'000'000u}, "samples");
-    o.get("max_gap_s", max_gap_s, {1e-6, 60.0}, "s");
-    o.get("end_tolerance_s", end_tol_s, {0.0, 60.0}, "s");
-    odom_cfg_.capacity = capacity;
-    odom_cfg_.max_gap_ns = core::fromSec(max_gap_s);
-    odom_cfg_.end_tolerance_ns = core::fromSec(end_tol_s);
     odom_cfg_.validate();
-
-    auto f = c.section("fuser");
     fuse_cfg_.family = det_cfg_.family;
-    f.get("confirm_sightings", fuse_cfg_.confirm_sightings, {1u, 1000u});
-    f.get("outlier_distance_m", fuse_cfg_.outlier_distance_m, {1e-3, 100.0}, "m");
-    f.get("max_range_m", fuse_cfg_.max_range_m, {1e-3, 1000.0}, "m");
-    f.get("max_hypotheses_per_id", fuse_cfg_.max_hypotheses_per_id, {1u, 16u});
     fuse_cfg_.validate();
-
-    c.getChoice("pose_source", pose_source_, {"odom", "image"});
-    c.get("publish_period_s", publish_period_s_, {0.05, 3600.0}, "s");
-    c.get("max_pending_frames", max_pending_, {1u, 10'000u}, "frames");
 
     detector_ = TagDetector(det_cfg_);
     odom_ = OdometryBuffer(odom_cfg_);
@@ -72,6 +43,44 @@ class PerceptionNode {
   }
 
  private:
+  void readConfig(const config::Section& c) {
+    if (c.has("detector")) {
+      auto d = c.section("detector");
+      d.getChoice("family", det_cfg_.family, supportedTagFamilies());
+      d.get("tag_size_m", det_cfg_.tag_size_m, {1e-3, 100.0}, "m");
+      d.get("quad_decimate", det_cfg_.quad_decimate, {1.0, 16.0});
+      d.get("quad_sigma", det_cfg_.quad_sigma, {0.0, 10.0}, "px");
+      d.get("nthreads", det_cfg_.nthreads, {1, 64});
+      d.get("refine_edges", det_cfg_.refine_edges);
+      d.get("decode_sharpening", det_cfg_.decode_sharpening, {0.0, 10.0});
+      d.get("min_decision_margin", det_cfg_.min_decision_margin, {0.0, 1000.0});
+      d.get("max_hamming", det_cfg_.max_hamming, {0, 3});
+      d.get("max_pose_error", det_cfg_.max_pose_error, {0.0, 1e6}, "m^2");
+    }
+    if (c.has("odometry")) {
+      auto o = c.section("odometry");
+      std::uint32_t capacity = static_cast<std::uint32_t>(odom_cfg_.capacity);
+      double max_gap_s = core::toSec(odom_cfg_.max_gap_ns);
+      double end_tol_s = core::toSec(odom_cfg_.end_tolerance_ns);
+      o.get("capacity", capacity, {2u, 1'000'000u}, "samples");
+      o.get("max_gap_s", max_gap_s, {1e-6, 60.0}, "s");
+      o.get("end_tolerance_s", end_tol_s, {0.0, 60.0}, "s");
+      odom_cfg_.capacity = capacity;
+      odom_cfg_.max_gap_ns = core::fromSec(max_gap_s);
+      odom_cfg_.end_tolerance_ns = core::fromSec(end_tol_s);
+    }
+    if (c.has("fuser")) {
+      auto f = c.section("fuser");
+      f.get("confirm_sightings", fuse_cfg_.confirm_sightings, {1u, 1000u});
+      f.get("outlier_distance_m", fuse_cfg_.outlier_distance_m, {1e-3, 100.0}, "m");
+      f.get("max_range_m", fuse_cfg_.max_range_m, {1e-3, 1000.0}, "m");
+      f.get("max_hypotheses_per_id", fuse_cfg_.max_hypotheses_per_id, {1u, 16u});
+    }
+    c.getChoice("pose_source", pose_source_, {"odom", "image"});
+    c.get("publish_period_s", publish_period_s_, {0.05, 3600.0}, "s");
+    c.get("max_pending_frames", max_pending_, {1u, 10'000u}, "frames");
+  }
+
   struct PendingFrame {
     core::TimeNs stamp_ns;
     core::Pose body_camera;
