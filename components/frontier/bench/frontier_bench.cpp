@@ -174,15 +174,16 @@ nlohmann::json toJson(const sf::FrontierMemory& m) {
 }
 
 struct Run {
-  explicit Run(sf::FrontierMode mode) : det([&] {
+  Run(sf::FrontierMode mode, bool grow) : det([&] {
     sf::FrontierConfig c;
     c.mode = mode;
+    c.grow_clusters_in_place = grow;
     return c;
   }()) {}
   sf::FrontierDetector det;
   std::vector<double> ms, cpu_ms;
   sf::FrontierMemory peak;
-  double sum_updated = 0, sum_rem = 0, sum_hist = 0, sum_new = 0, sum_reset = 0, sum_raycasts = 0, sum_points = 0;
+  double sum_updated = 0, sum_rem = 0, sum_hist = 0, sum_new = 0, sum_reset = 0, sum_grown = 0, sum_raycasts = 0, sum_points = 0;
   std::size_t deltas = 0, nonfinite = 0;
 };
 
@@ -221,7 +222,8 @@ int main(int argc, char** argv) {
     // The grid the detectors query: built from the scans as they arrive.
     sf::testing::SyntheticWorld grid(bounds);
     const Vec3 window_size(30, 30, 8);
-    Run local(sf::FrontierMode::kLocalHistory), global(sf::FrontierMode::kGlobalMap);
+    Run local(sf::FrontierMode::kLocalHistory, false), global(sf::FrontierMode::kGlobalMap, false);
+    Run local_grow(sf::FrontierMode::kLocalHistory, true);  // option grow_clusters_in_place
     std::size_t total_points = 0;
     for (std::size_t k = 0; k < scans.size(); ++k) {
       const auto& rec = scans[k];
@@ -232,7 +234,7 @@ int main(int argc, char** argv) {
       }
       const Vec3 c = rec.body_pose_w.position.array().round().matrix();  // window moves in 1 m steps
       grid.centerWindow(c, window_size);
-      for (Run* run : {&local, &global}) {
+      for (Run* run : {&local, &global, &local_grow}) {
         const double c0 = threadCpuMs();
         const auto t0 = std::chrono::steady_clock::now();
         const sf::FrontierUpdate up = run->det.processScan(rec.scan, grid);
@@ -247,6 +249,7 @@ int main(int argc, char** argv) {
         run->sum_hist += static_cast<double>(st.inferred_by_history);
         run->sum_new += static_cast<double>(st.new_frontiers);
         run->sum_reset += static_cast<double>(st.reset_clusters);
+        run->sum_grown += static_cast<double>(st.grown_in_place);
         run->sum_raycasts += static_cast<double>(st.history_raycasts);
         run->nonfinite += st.dropped_nonfinite;
         run->deltas += (!up.delta.changed.empty() || !up.delta.removed.empty()) ? 1 : 0;
@@ -267,8 +270,7 @@ int main(int argc, char** argv) {
     j["mean_points_per_scan"] = static_cast<double>(total_points) / n;
     j["window_m"] = {window_size.x(), window_size.y(), window_size.z()};
     j["paper_forest_ms"] = {{"F_local", 4.80}, {"F_global", 7.29}};
-    for (Run* run : {&local, &global}) {
-      const bool is_local = run == &local;
+    for (Run* run : {&local, &global, &local_grow}) {
       nlohmann::json r;
       r["per_scan_wall"] = toJson(summarize(run->ms));
       r["per_scan_cpu"] = toJson(summarize(run->cpu_ms));  // thread CPU time: robust to a loaded machine
@@ -283,9 +285,10 @@ int main(int argc, char** argv) {
                             {"inferred_by_history", run->sum_hist / n},
                             {"history_raycasts", run->sum_raycasts / n},
                             {"new_frontiers", run->sum_new / n},
-                            {"reset_clusters", run->sum_reset / n}};
+                            {"reset_clusters", run->sum_reset / n},
+                            {"grown_in_place", run->sum_grown / n}};
       r["scans_with_delta"] = run->deltas;
-      j[is_local ? "F_local" : "F_global"] = r;
+      j[run == &local ? "F_local" : run == &global ? "F_global" : "F_local_grow_in_place"] = r;
     }
     const double p50l = summarize(local.ms).p50, p50g = summarize(global.ms).p50;
     j["speedup_p50_wall_global_over_local"] = p50l > 0 ? p50g / p50l : 0.0;

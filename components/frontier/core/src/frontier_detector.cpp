@@ -509,6 +509,7 @@ void FrontierDetector::ResetOldFrtCluster(const core::Aabb& b_upd, FrontierStats
       }
     }
   } else {
+    if (cfg_.grow_clusters_in_place) GrowClustersInPlace(st);
     // B_upd as the union of the new voxels' neighbourhoods; pending voxels are pulled in
     // transitively (a small group grows into a cluster as its neighbours appear).
     std::vector<VoxelKey> work;
@@ -520,7 +521,9 @@ void FrontierDetector::ResetOldFrtCluster(const core::Aabb& b_upd, FrontierStats
       const core::Vec3i ci = VoxelGridSpec::unpack(key);
       for (const core::Vec3i& o : offsets_) {
         const VoxelKey nk = VoxelGridSpec::pack(ci + o);
-        if (auto it = owner_.find(nk); it != owner_.end()) reset.push_back(it->second);
+        if (!cfg_.grow_clusters_in_place) {
+          if (auto it = owner_.find(nk); it != owner_.end()) reset.push_back(it->second);
+        }
         if (auto pit = pending_.find(nk); pit != pending_.end()) {
           box_.push_back(FrtVoxel{nk, spec_.center(nk), pit->second.normal.cast<double>(), pit->second.tier});
           pending_.erase(pit);
@@ -543,6 +546,55 @@ void FrontierDetector::ResetOldFrtCluster(const core::Aabb& b_upd, FrontierStats
     ++st.reset_clusters;
   }
   st.box_voxels = box_.size();
+}
+
+void FrontierDetector::GrowClustersInPlace(FrontierStats& st) {
+  const double cos_dev = std::cos(cfg_.cluster_max_normal_dev_deg * M_PI / 180.0);
+  const double ext2 = cfg_.cluster_max_extent_m * cfg_.cluster_max_extent_m;
+  std::vector<std::uint32_t> grown;
+  std::vector<FrtVoxel> rest;
+  rest.reserve(frt_.size());
+  for (const FrtVoxel& f : frt_) {
+    const core::Vec3i ci = VoxelGridSpec::unpack(f.key);
+    std::uint32_t target = 0;
+    for (const core::Vec3i& o : offsets_) {
+      const VoxelKey nk = VoxelGridSpec::pack(ci + o);
+      auto it = owner_.find(nk);
+      if (it == owner_.end()) continue;
+      const Cluster& c = clusters_.at(it->second);
+      if (c.fc.type != toType(f.tier)) continue;
+      const ObsVoxel* nv = obs_.find(nk);
+      const core::Vec3 nn = nv != nullptr ? core::Vec3(nv->normal.cast<double>()) : c.fc.normal_w;
+      const double d = cfg_.cluster_lambda1 * (f.center - spec_.center(nk)).norm() - cfg_.cluster_lambda2 * f.normal.dot(nn);
+      if (d > cfg_.cluster_threshold || f.normal.dot(c.fc.normal_w) < cos_dev ||
+          (f.center - c.fc.centroid_w).squaredNorm() > ext2) {
+        continue;
+      }
+      target = it->second;
+      break;
+    }
+    if (target == 0) {
+      rest.push_back(f);
+      continue;
+    }
+    Cluster& c = clusters_.at(target);
+    c.keys.push_back(f.key);
+    for (int k = 0; k < 3; ++k) {
+      c.fc.voxels_w.push_back(static_cast<float>(f.center[k]));
+      c.fc.normals_w.push_back(static_cast<float>(f.normal[k]));
+    }
+    owner_[f.key] = target;
+    grown.push_back(target);
+    ++st.grown_in_place;
+  }
+  std::sort(grown.begin(), grown.end());
+  grown.erase(std::unique(grown.begin(), grown.end()), grown.end());
+  for (const std::uint32_t id : grown) {
+    rebuildClusterSummary(clusters_.at(id));
+    changed_ids_.push_back(id);
+    ++st.clusters_modified;
+  }
+  frt_.swap(rest);
 }
 
 // ------------------------------------------------------------------------------------------

@@ -253,9 +253,19 @@ struct TwoWalls {
   }
 };
 
-TEST(FrontierDetector, ClusterIdsStableAcrossScansThatDoNotTouchThem) {
+class ClusterModes : public ::testing::TestWithParam<int> {
+ protected:
+  static FrontierConfig config(int mode) {
+    FrontierConfig c;
+    c.single_update_box = mode == 1;
+    c.grow_clusters_in_place = mode == 2;
+    return c;
+  }
+};
+
+TEST_P(ClusterModes, ClusterIdsStableAcrossScansThatDoNotTouchThem) {
   TwoWalls s;
-  FrontierDetector det(FrontierConfig{});
+  FrontierDetector det(config(GetParam()));
   const auto full = generateScan(s.world, at(0, 0), ScanPattern{});
   const auto first = det.processScan(full, s.world);
   ASSERT_GE(det.clusterCount(), 2u);
@@ -290,9 +300,9 @@ TEST(FrontierDetector, ClusterIdsStableAcrossScansThatDoNotTouchThem) {
   EXPECT_EQ(fs.version, det.version());
 }
 
-TEST(FrontierDetector, ClusterDisappearsWhenObservedWell) {
+TEST_P(ClusterModes, ClusterDisappearsWhenObservedWell) {
   WallScene s(8.0);
-  FrontierDetector det(FrontierConfig{});
+  FrontierDetector det(config(GetParam()));
   const auto a = det.processScan(generateScan(s.world, at(0, 0), ScanPattern{}), s.world);
   ASSERT_GT(det.clusterCount(), 0u);
   const auto b = det.processScan(generateScan(s.world, at(5, 0), ScanPattern{}), s.world);  // 3 m away
@@ -303,6 +313,29 @@ TEST(FrontierDetector, ClusterDisappearsWhenObservedWell) {
   const auto c = det.processScan(generateScan(s.world, at(-3, 0), ScanPattern{}), s.world);  // 11 m
   EXPECT_TRUE(c.delta.changed.empty()) << "already good from the close view";
 }
+
+// A wall revealed in strips (new frontiers next to existing clusters every scan) ends up
+// fully covered by clusters of the right tier in every reset mode.
+TEST_P(ClusterModes, GrowingFrontierStaysCovered) {
+  WallScene s(8.0);
+  FrontierDetector det(config(GetParam()));
+  const auto full = generateScan(s.world, at(0, 0), ScanPattern{});
+  std::size_t voxels = 0;
+  for (double ymax : {-1.0, 0.0, 1.0, 2.1}) {
+    core::LidarScan part = full;
+    part.xyz_w.clear();
+    for (std::size_t i = 0; i < full.size(); ++i)
+      if (static_cast<double>(full.xyz_w[3 * i + 1]) < ymax) part.xyz_w.insert(part.xyz_w.end(), full.xyz_w.begin() + 3 * i, full.xyz_w.begin() + 3 * i + 3);
+    voxels = det.processScan(part, s.world).stats.scan_voxels;
+  }
+  EXPECT_EQ(countType(det, core::FrontierType::kLidar), 0u);
+  EXPECT_GE(countType(det, core::FrontierType::kCamera), voxels * 9 / 10);
+  const auto fs = det.fullState(0);
+  std::set<std::uint32_t> ids;
+  for (const auto& fc : fs.changed) EXPECT_TRUE(ids.insert(fc.id).second);
+}
+
+INSTANTIATE_TEST_SUITE_P(ResetModes, ClusterModes, ::testing::Values(0, 1, 2));
 
 TEST(FrontierDetector, NaNPointsDroppedAndCounted) {
   WallScene s(8.0);

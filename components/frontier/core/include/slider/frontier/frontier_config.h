@@ -61,6 +61,11 @@ struct FrontierConfig {
   //     radius). With a 360 deg LiDAR that box spans the whole sensor range, so nearly every
   //     cluster near the robot is reset on every scan (measured: ~120 resets per scan).
   bool single_update_box = false;
+  // Option (not in the paper): instead of resetting and re-clustering the clusters next to new
+  // frontiers, attach each new voxel to an adjacent cluster of its tier when the clustering
+  // metric accepts it (cluster keeps its id, "modified"); only the rest is clustered. Much
+  // less work per scan, more fragmented clusters. Ignored with single_update_box.
+  bool grow_clusters_in_place = false;
   // ReCheckObservation: voxels of reset clusters within this distance of the robot are
   // re-evaluated (current pose with a raycast, plus history poses added since their last check).
   double recheck_radius_m = 12.0;        // m, [0, 100]

@@ -48,6 +48,7 @@ struct FrontierStats {
   std::size_t new_frontiers = 0;           // |P_frt| before ReCheck
   std::size_t resolved_frontiers = 0;      // clustered voxels that became good / changed tier
   std::size_t reset_clusters = 0;
+  std::size_t grown_in_place = 0;          // new voxels attached to an existing cluster
   std::size_t box_voxels = 0;              // |P_box|
   std::size_t nearby_rechecked = 0;        // voxels of nearby clusters re-checked in place
   std::size_t nearby_resolved = 0;         // ... of which changed state
@@ -141,6 +142,7 @@ class FrontierDetector {
   void ResetOldFrtCluster(const core::Aabb& b_upd, FrontierStats& st);
   void ReCheckObservation(const SensorPoses& cur, const core::OccupancyQuery& grid, FrontierStats& st);
   void ClusterFrt(FrontierStats& st);
+  void GrowClustersInPlace(FrontierStats& st);
   void RecheckNearbyClusters(const SensorPoses& cur, const core::OccupancyQuery& grid, FrontierStats& st);
 
   // --- helpers ------------------------------------------------------------------------
