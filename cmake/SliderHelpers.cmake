@@ -22,7 +22,7 @@ function(slider_target_defaults target)
 endfunction()
 
 set(SLIDER_CORE_ALLOWED_DEPS slider::core slider::map Eigen3::Eigen nanoflann::nanoflann
-    opencv_core opencv_imgproc opencv_imgcodecs apriltag::apriltag Threads::Threads)
+    opencv_core opencv_imgproc opencv_imgcodecs apriltag::apriltag apriltag::apriltag-utils Threads::Threads)
 
 function(slider_add_core)
   cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS" ${ARGN})

@@ -118,11 +118,12 @@ std::string Config::dump() const {
 
 Section Section::section(const std::string& key) const {
   const std::string p = join(path_, key);
-  YAML::Node n = node_.IsMap() ? node_[key] : YAML::Node();
+  // Never assign to the handle operator[] returns for a missing key (a zombie node).
+  const YAML::Node n = node_.IsMap() ? YAML::Node(node_[key]) : YAML::Node();
   if (n.IsDefined() && !n.IsNull() && !n.IsMap()) fail(key, "expected a section (mapping)");
   if (!n.IsDefined() || n.IsNull()) {
-    state_->used.insert(p);  // an empty section counts as read
-    n = YAML::Node(YAML::NodeType::Map);
+    state_->used.insert(p);  // an absent or empty section counts as read
+    return Section(state_, YAML::Node(YAML::NodeType::Map), p);
   }
   return Section(state_, n, p);
 }

@@ -25,6 +25,18 @@ TEST(Config, DefaultsKeptWhenKeyMissing) {
   EXPECT_NO_THROW(c.checkAllUsed());
 }
 
+TEST(Config, MissingSectionsGiveDefaults) {
+  auto c = Config::fromString("", "<defaults>");
+  double v = 2.0;
+  auto s = c.section("perception").section("detector").section("deeper");
+  s.get("x", v, {0, 10});
+  EXPECT_EQ(v, 2.0);
+  EXPECT_FALSE(s.has("x"));
+  EXPECT_NO_THROW(c.checkAllUsed({"perception"}));
+  auto c2 = Config::fromString("planner:\n  local: 3\n", "p.yaml");
+  EXPECT_NE(errorOf([&] { (void)c2.section("planner").section("local"); }).find("planner.local: expected a section"), std::string::npos);
+}
+
 TEST(Config, ReadsNestedValues) {
   auto c = Config::fromString("planner:\n  v_max: 3.5\n  local:\n    horizon_m: 12\n  name: fast\n", "planner.yaml");
   double v = 0, h = 0;
