@@ -453,10 +453,9 @@ TopologyStats TopologyCore::update(const TopologyInput& in, const core::Occupanc
 
   // Viewpoints of VCs not seen before.
   if (in.clusters) {
-    std::unordered_set<std::uint32_t> now;
+    // Extended VCs keep their id, so every viewpoint is looked at; only new or moved ones
+    // (per FC) become candidates.
     for (const auto& vc : in.clusters->clusters) {
-      now.insert(vc.id);
-      if (seen_vcs_.count(vc.id)) continue;
       for (const auto& vp : vc.viewpoints) {
         // A VC reset re-offers the same viewpoints: only new or moved ones are candidates.
         const auto it = offered_.find(vp.cluster_id);
@@ -465,7 +464,6 @@ TopologyStats TopologyCore::update(const TopologyInput& in, const core::Occupanc
         addCandidate(vp.position_w, map, st, added);
       }
     }
-    seen_vcs_ = std::move(now);
   }
   for (std::uint32_t id : added)
     if (nodes_.count(id)) connectNew(id, map, st);

@@ -190,14 +190,17 @@ TEST(TopologyCore, CorruptAndCollidingInputIsDroppedAndCounted) {
   vc.viewpoints[0].position_w = Vec3(nan, 0, 2);
   vc.viewpoints[1].position_w = Vec3(5.5, 0, 2);  // inside the obstacle
   vc.viewpoints[2].position_w = Vec3(0, 0, 2);
+  for (std::uint32_t i = 0; i < 3; ++i) vc.viewpoints[i].cluster_id = i + 1;
   set.clusters.push_back(vc);
   auto st = topo.update(TopologyInput{Vec3(nan, 0, 0), &set, std::nullopt}, g);
   EXPECT_EQ(st.dropped_invalid, 2u);  // NaN viewpoint + NaN robot position
   EXPECT_EQ(st.rejected_in_collision, 1u);
   EXPECT_EQ(st.nodes_added, 1u);
-  // The same VC again: its viewpoints are not re-added.
+  // The same VC again: its viewpoints (same FC, same position) are not re-offered.
   st = topo.update(TopologyInput{Vec3(0, 0, 2), &set, std::nullopt}, g);
-  EXPECT_EQ(st.candidates, 0u);
+  EXPECT_EQ(st.candidates, 1u) << "only the NaN one is offered (and dropped) again";
+  EXPECT_EQ(st.dropped_invalid, 1u);
+  EXPECT_EQ(st.nodes_added, 0u);
   EXPECT_EQ(topo.nodeCount(), 1u) << "odometry node merged with the viewpoint node it stands on";
   EXPECT_FALSE(topo.shortestPath(Vec3(nan, 0, 0), Vec3(0, 0, 2), g));
 }

@@ -54,7 +54,7 @@ struct TopologyConfig {
 
 struct TopologyInput {
   core::Vec3 robot_w = core::Vec3::Zero();              // current position (NaN: no odometry node)
-  const core::ViewpointClusterSet* clusters = nullptr;  // optional: viewpoints of VCs not seen before become nodes
+  const core::ViewpointClusterSet* clusters = nullptr;  // optional: new / moved viewpoints (per FC) become nodes
   std::optional<core::Aabb> map_changed_w;              // where the map changed; nullopt: re-check all edges in the window
 };
 
@@ -162,7 +162,6 @@ class TopologyCore {
   std::unordered_map<std::uint32_t, Edge> edges_;
   std::unordered_map<CellKey, std::vector<std::uint32_t>> grid_;  // node hash, cells of merge/connect scale
   double cell_m_ = 2.0;
-  std::unordered_set<std::uint32_t> seen_vcs_;
   std::unordered_map<std::uint32_t, core::Vec3> offered_;  // FC id -> last viewpoint offered as a node
   std::optional<std::uint32_t> last_odom_;
   core::Vec3 last_robot_ = core::Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
