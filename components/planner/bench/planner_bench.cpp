@@ -3,6 +3,7 @@
 // Writes <out>/planner_bench.json and prints it.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -45,6 +46,14 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+// CPU time of this thread (ms): on the shared 2-core machine wall time includes waiting for
+// the CPU; both are reported.
+double cpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
 Eigen::MatrixXd randomAtsp(int n, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(0.0, 100.0), s(0.0, 30.0);
   std::vector<Eigen::Vector2d> p(static_cast<std::size_t>(n));
@@ -78,15 +87,17 @@ nlohmann::json benchAtsp() {
   }
   for (int n : {12, 20, 50, 100, 200}) {
     const int reps = n <= 50 ? 20 : (n <= 100 ? 10 : 5);
-    std::vector<double> ms;
+    std::vector<double> ms, cpu;
     for (int r = 0; r < reps; ++r) {
       const auto c = randomAtsp(n, rng);
       const auto t0 = Clock::now();
+      const double c0 = cpuMs();
       const auto res = solveOpenAtsp(c);
+      cpu.push_back(cpuMs() - c0);
       ms.push_back(msSince(t0));
       if (res.order.size() != static_cast<std::size_t>(n)) std::cerr << "bad tour\n";
     }
-    out["n" + std::to_string(n)] = summary(ms);
+    out["n" + std::to_string(n)] = {{"wall", summary(ms)}, {"cpu", summary(cpu)}};
   }
   return out;
 }
@@ -128,11 +139,13 @@ nlohmann::json benchSelection(int n_vc, SelectionMode mode) {
   cfg.mode = mode;
   TargetSelector sel(cfg);
   Vec3 robot(45, 35, 1.5), vel(2, 0, 0);
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   int kept = 0;
   for (int r = 0; r < 60; ++r) {
     const auto t0 = Clock::now();
+    const double c0 = cpuMs();
     const auto res = sel.select(robot, vel, 0.0, set, paths);
+    cpu.push_back(cpuMs() - c0);
     ms.push_back(msSince(t0));
     kept += res.stats.kept_previous;
     if (res.has_goal) {
@@ -140,7 +153,9 @@ nlohmann::json benchSelection(int n_vc, SelectionMode mode) {
       robot += d.normalized() * std::min(0.5, d.norm());  // 0.1 s at 5 m/s
     }
   }
-  nlohmann::json j = summary(ms);
+  nlohmann::json j;
+  j["wall"] = summary(ms);
+  j["cpu"] = summary(cpu);
   j["graph_nodes"] = graph.nodes.size();
   j["graph_edges"] = graph.edges.size();
   j["viewpoints"] = fc - 1;
@@ -149,7 +164,7 @@ nlohmann::json benchSelection(int n_vc, SelectionMode mode) {
 }
 
 nlohmann::json benchLocal() {
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   std::vector<double> exp, boxes, iters;
   int plans = 0, ok = 0, collisions = 0;
   for (int seed = 0; seed < 8; ++seed) {
@@ -166,7 +181,9 @@ nlohmann::json benchLocal() {
     for (int step = 0; step < 150; ++step) {
       g.setWindow(s.position_w, Vec3(15, 15, 4));
       const auto t0 = Clock::now();
+      const double c0 = cpuMs();
       const auto r = lp.plan(s, {s.position_w, goal}, 0.0, g, now, cur.pieces.empty() ? nullptr : &cur);
+      cpu.push_back(cpuMs() - c0);
       ms.push_back(msSince(t0));
       ++plans;
       ok += r.success;
@@ -190,7 +207,9 @@ nlohmann::json benchLocal() {
     for (double x : v) s += x;
     return v.empty() ? 0.0 : s / static_cast<double>(v.size());
   };
-  nlohmann::json j = summary(ms);
+  nlohmann::json j;
+  j["wall"] = summary(ms);
+  j["cpu"] = summary(cpu);
   j["plans"] = plans;
   j["success_rate"] = static_cast<double>(ok) / plans;
   j["returned_colliding"] = collisions;

@@ -98,9 +98,9 @@ class LocalSearch {
     while (improved) {
       improved = false;
       prefix(p);
-      if (twoOpt(p)) { improved = true; ++moves; continue; }
-      if (orOpt(p)) { improved = true; ++moves; continue; }
-      if (swapNodes(p)) { improved = true; ++moves; continue; }
+      if (twoOpt(p)) { improved = true; ++moves; }
+      if (orOpt(p)) { improved = true; ++moves; }
+      if (swapNodes(p)) { improved = true; ++moves; }
     }
     return moves;
   }
@@ -121,6 +121,7 @@ class LocalSearch {
   bool twoOpt(std::vector<int>& p) {
     const int n = static_cast<int>(p.size());
     constexpr double kEps = 1e-9;
+    bool any = false;
     for (int i = 1; i < n - 1; ++i) {
       for (int j = i + 1; j < n; ++j) {
         const bool has_next = j < n - 1;
@@ -128,17 +129,19 @@ class LocalSearch {
         const double after = cc(p[i - 1], p[j]) + (B_[j] - B_[i]) + (has_next ? cc(p[i], p[j + 1]) : 0.0);
         if (after < before - kEps) {
           std::reverse(p.begin() + i, p.begin() + j + 1);
-          return true;
+          prefix(p);
+          any = true;
         }
       }
     }
-    return false;
+    return any;
   }
 
   // Exchange two nodes (valid for asymmetric costs, no reversal).
   bool swapNodes(std::vector<int>& p) {
     const int n = static_cast<int>(p.size());
     constexpr double kEps = 1e-9;
+    bool any = false;
     auto edge = [&](int a, int b) { return (a >= 0 && b < n) ? cc(p[a], p[b]) : 0.0; };
     for (int i = 1; i < n - 1; ++i)
       for (int j = i + 1; j < n; ++j) {
@@ -154,15 +157,17 @@ class LocalSearch {
         }
         if (after < before - kEps) {
           std::swap(p[i], p[j]);
-          return true;
+          any = true;
         }
       }
-    return false;
+    if (any) prefix(p);
+    return any;
   }
 
   bool orOpt(std::vector<int>& p) {
     const int n = static_cast<int>(p.size());
     constexpr double kEps = 1e-9;
+    bool any = false;
     for (int len = 1; len <= or_max_; ++len) {
       for (int i = 1; i + len - 1 < n; ++i) {
         const int e = i + len - 1;  // last index of the segment
@@ -191,12 +196,14 @@ class LocalSearch {
               if (t == k) rest.insert(rest.end(), seg.begin(), seg.end());
             }
             p.swap(rest);
-            return true;
+            prefix(p);
+            any = true;
+            break;
           }
         }
       }
     }
-    return false;
+    return any;
   }
 
   const Eigen::MatrixXd& c_;

@@ -68,15 +68,21 @@ bool TopoGraphPaths::visible(const Vec3& a, const Vec3& b) const {
 }
 
 std::vector<TopoGraphPaths::Attach> TopoGraphPaths::attach(const Vec3& p) const {
-  std::vector<Attach> all;
-  for (std::size_t i = 0; i < pos_.size(); ++i) all.push_back({static_cast<int>(i), (pos_[i] - p).norm()});
-  std::sort(all.begin(), all.end(), [](const Attach& x, const Attach& y) { return x.cost < y.cost; });
+  std::vector<Attach> near;
+  Attach nearest{-1, std::numeric_limits<double>::infinity()};
+  const double r2 = cfg_.attach_radius_m * cfg_.attach_radius_m;
+  for (std::size_t i = 0; i < pos_.size(); ++i) {
+    const double d2 = (pos_[i] - p).squaredNorm();
+    if (d2 <= r2) near.push_back({static_cast<int>(i), std::sqrt(d2)});
+    if (d2 < nearest.cost * nearest.cost) nearest = {static_cast<int>(i), std::sqrt(d2)};
+  }
+  std::sort(near.begin(), near.end(), [](const Attach& x, const Attach& y) { return x.cost < y.cost; });
   std::vector<Attach> out;
-  for (const auto& a : all) {
-    if (a.cost > cfg_.attach_radius_m || static_cast<int>(out.size()) >= cfg_.max_attachments) break;
+  for (const auto& a : near) {
+    if (static_cast<int>(out.size()) >= cfg_.max_attachments) break;
     if (visible(p, pos_[static_cast<std::size_t>(a.node)])) out.push_back(a);
   }
-  if (out.empty() && !all.empty()) out.push_back(all.front());  // nearest node, optimistic
+  if (out.empty() && nearest.node >= 0) out.push_back(nearest);  // nearest node, optimistic
   return out;
 }
 

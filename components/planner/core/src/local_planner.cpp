@@ -546,7 +546,11 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   bool ok = false;
   int it = 0;
   for (; it < cfg_.max_refine_iterations && !ok; ++it) {
-    pcs = solveMinJerk(w, T, start.velocity_w, start.acceleration_w, Vec3::Zero(), Vec3::Zero());
+    try {
+      pcs = solveMinJerk(w, T, start.velocity_w, start.acceleration_w, Vec3::Zero(), Vec3::Zero());
+    } catch (const std::exception&) {
+      break;  // degenerate system: reported as kTrajectoryFailed below
+    }
     // Corridor containment per piece.
     std::vector<std::size_t> bad;
     for (std::size_t k = 0; k < pcs.size(); ++k) {

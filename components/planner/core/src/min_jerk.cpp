@@ -1,4 +1,5 @@
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 #include <stdexcept>
 
 #include "slider/planner/local_planner.h"
@@ -25,35 +26,42 @@ std::vector<core::PolyPiece> solveMinJerk(const std::vector<Vec3>& w, const std:
   for (double t : T)
     if (!(t > 0.0) || !std::isfinite(t)) throw std::invalid_argument("solveMinJerk: durations must be finite and > 0");
   const int N = 6 * M;
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(N, N);
+  std::vector<Eigen::Triplet<double>> A;
+  A.reserve(static_cast<std::size_t>(N) * 12);
+  auto add = [&](int r, int c, double v) { if (v != 0.0) A.emplace_back(r, c, v); };
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(N, 3);
   int row = 0;
   // Start: p, v, a of piece 0 at t = 0.
   for (int k = 0; k < 3; ++k) {
-    A(row, k) = dpow(k, k, 0.0);
+    add(row, k, dpow(k, k, 0.0));
     b.row(row) = (k == 0 ? w[0] : (k == 1 ? v0 : a0)).transpose();
     ++row;
   }
   for (int i = 0; i + 1 < M; ++i) {
     const double Ti = T[static_cast<std::size_t>(i)];
     // Position of piece i at its end = waypoint i+1.
-    for (int j = 0; j < 6; ++j) A(row, 6 * i + j) = dpow(j, 0, Ti);
+    for (int j = 0; j < 6; ++j) add(row, 6 * i + j, dpow(j, 0, Ti));
     b.row(row) = w[static_cast<std::size_t>(i + 1)].transpose();
     ++row;
     // Continuity of derivatives 0..4 between piece i (at Ti) and piece i+1 (at 0).
     for (int k = 0; k <= 4; ++k) {
-      for (int j = 0; j < 6; ++j) A(row, 6 * i + j) = dpow(j, k, Ti);
-      for (int j = 0; j < 6; ++j) A(row, 6 * (i + 1) + j) -= dpow(j, k, 0.0);
+      for (int j = 0; j < 6; ++j) add(row, 6 * i + j, dpow(j, k, Ti));
+      for (int j = 0; j < 6; ++j) add(row, 6 * (i + 1) + j, -dpow(j, k, 0.0));
       ++row;
     }
   }
   const double Te = T.back();
   for (int k = 0; k < 3; ++k) {
-    for (int j = 0; j < 6; ++j) A(row, 6 * (M - 1) + j) = dpow(j, k, Te);
+    for (int j = 0; j < 6; ++j) add(row, 6 * (M - 1) + j, dpow(j, k, Te));
     b.row(row) = (k == 0 ? w.back() : (k == 1 ? v1 : a1)).transpose();
     ++row;
   }
-  const Eigen::MatrixXd x = A.partialPivLu().solve(b);
+  Eigen::SparseMatrix<double> S(N, N);
+  S.setFromTriplets(A.begin(), A.end());
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(S);
+  if (lu.info() != Eigen::Success) throw std::runtime_error("solveMinJerk: singular system");
+  const Eigen::MatrixXd x = lu.solve(b);
   std::vector<core::PolyPiece> pieces(static_cast<std::size_t>(M));
   for (int i = 0; i < M; ++i) {
     auto& pc = pieces[static_cast<std::size_t>(i)];

@@ -194,7 +194,19 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
       Eigen::MatrixXd K(m, m);
       for (Eigen::Index a = 0; a < m; ++a)
         for (Eigen::Index b = 0; b < m; ++b) K(a, b) = (b == 0) ? 0.0 : C(idx[static_cast<std::size_t>(a)], idx[static_cast<std::size_t>(b)]);
-      const AtspResult kt = solveOpenAtsp(K, cfg_.atsp);
+      AtspResult kt;
+      if (m <= cfg_.atsp.exact_max_nodes) {
+        kt = solveOpenAtsp(K, cfg_.atsp);
+      } else {
+        // Large instance: the new tour with the kept VC moved to the front (an upper bound of
+        // the best such tour, and cheap).
+        std::vector<int> pos_in_idx(static_cast<std::size_t>(nv + 1), 0);
+        for (std::size_t a = 0; a < idx.size(); ++a) pos_in_idx[static_cast<std::size_t>(idx[a])] = static_cast<int>(a);
+        kt.order = {0};
+        for (std::size_t k = 1; k < tour.order.size(); ++k)
+          if (tour.order[k] != keep_vc) kt.order.push_back(pos_in_idx[static_cast<std::size_t>(tour.order[k])]);
+        kt.cost = openPathCost(K, kt.order);
+      }
       res.stats.keep_cost_s = C(0, keep_vc) + kt.cost;
       if (!(tour.cost < cfg_.hysteresis_ratio * res.stats.keep_cost_s)) {
         keep = true;

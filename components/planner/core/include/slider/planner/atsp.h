@@ -16,7 +16,7 @@ struct AtspConfig {
   // that iterations * n stays <= ils_work_budget.
   int ils_iterations = 300;
   // Upper bound on ils_iterations * n (work budget for big instances). Range [1, 1e9].
-  long ils_work_budget = 20000;
+  long ils_work_budget = 3000;
   // Longest segment moved by Or-opt. Range [1, 10].
   int or_opt_max_len = 3;
   // Seed of the deterministic RNG used by the kicks.
