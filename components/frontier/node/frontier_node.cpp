@@ -1,0 +1,138 @@
+// frontier node: lidar/points + odom + map/update -> frontier/clusters (deltas) and
+// frontier/clusters_state (full state, transient-local). See ../README.md.
+#include <cmath>
+#include <deque>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "slider/frontier/frontier_detector.h"
+#include "slider/map/grid_replica.h"
+#include "slider/node/context.h"
+
+namespace slider::frontier {
+
+class FrontierNode {
+ public:
+  explicit FrontierNode(node::Context& ctx) : ctx_(ctx) {
+    auto c = ctx.config();
+    std::string mode = "local";
+    c.getChoice("mode", mode, {"local", "global"});
+    cfg_.mode = mode == "global" ? FrontierMode::kGlobalMap : FrontierMode::kLocalHistory;
+    c.get("voxel_size_m", cfg_.voxel_size_m, {0.05, 2.0}, "m");
+    c.get("max_range_m", cfg_.max_range_m, {0.1, 100.0}, "m");
+    auto lidar = c.section("lidar");
+    lidar.get("good_range_m", cfg_.lidar.good_range_m, {0.1, 100.0}, "m");
+    lidar.get("min_elevation_deg", cfg_.lidar.min_elevation_deg, {-90.0, 90.0}, "deg");
+    lidar.get("max_elevation_deg", cfg_.lidar.max_elevation_deg, {-90.0, 90.0}, "deg");
+    auto cam = c.section("camera");
+    cam.get("good_range_m", cfg_.camera.good_range_m, {0.1, 100.0}, "m");
+    cam.get("min_elevation_deg", cfg_.camera.min_elevation_deg, {-90.0, 90.0}, "deg");
+    cam.get("max_elevation_deg", cfg_.camera.max_elevation_deg, {-90.0, 90.0}, "deg");
+    cam.get("max_incidence_deg", cfg_.camera_max_incidence_deg, {0.1, 90.0}, "deg");
+    auto hist = c.section("history");
+    hist.get("min_dist_m", cfg_.history_min_dist_m, {0.01, 10.0}, "m");
+    hist.get("min_angle_deg", cfg_.history_min_angle_deg, {0.1, 180.0}, "deg");
+    hist.get("max_raycasts", cfg_.max_history_raycasts, {1, 100000});
+    hist.get("occlusion_backoff_m", cfg_.occlusion_backoff_m, {0.0, 2.0}, "m");
+    auto cl = c.section("cluster");
+    cl.get("lambda1", cfg_.cluster_lambda1, {0.001, 100.0}, "1/m");
+    cl.get("lambda2", cfg_.cluster_lambda2, {0.0, 100.0});
+    cl.get("threshold", cfg_.cluster_threshold, {-100.0, 100.0});
+    cl.get("neighbor_radius_m", cfg_.cluster_neighbor_radius_m, {0.01, 5.0}, "m");
+    cl.get("max_normal_dev_deg", cfg_.cluster_max_normal_dev_deg, {0.1, 180.0}, "deg");
+    cl.get("max_extent_m", cfg_.cluster_max_extent_m, {0.1, 100.0}, "m");
+    cl.get("min_voxels", cfg_.min_cluster_voxels, {1, 100000}, "voxels");
+    cl.get("single_update_box", cfg_.single_update_box);
+    cl.get("grow_in_place", cfg_.grow_clusters_in_place);
+    c.get("recheck_radius_m", cfg_.recheck_radius_m, {0.0, 100.0}, "m");
+    c.get("recheck_nearby_clusters", cfg_.recheck_nearby_clusters);
+    c.get("full_state_period_s", full_state_period_s_, {0.1, 600.0}, "s");
+    c.get("max_pending_scans", max_pending_, {1, 100}, "scans");
+    cfg_.validate();
+    core_.emplace(cfg_);
+
+    deltas_ = &ctx.advertise<msg::topics::FrontierClusters>();
+    state_ = &ctx.advertise<msg::topics::FrontierClustersState>();
+    ctx.subscribe<msg::topics::MapUpdates>([this](core::MapUpdate&& u) { onMap(u); });
+    ctx.subscribe<msg::topics::MapKeyframe>([this](core::MapUpdate&& u) { onMap(u); });
+    ctx.subscribe<msg::topics::Odom>([this](core::Odometry&& o) {
+      if (core_->addHistoryPose(o.pose_w)) ctx_.stats().add("frontier.history_from_odom");
+    });
+    ctx.subscribe<msg::topics::LidarPoints>([this](core::LidarScan&& s) { onScan(std::move(s)); });
+    ctx.every(full_state_period_s_, [this](node::TimeNs now) { state_->write(core_->fullState(last_stamp_ ? last_stamp_ : now)); });
+  }
+
+ private:
+  // Lockstep rule (b): a scan is processed once the map update built from it (same or later
+  // stamp) has been applied, so the grid holds the scan's obstacles regardless of arrival order.
+  void onMap(const core::MapUpdate& u) {
+    const auto r = replica_.applyUpdate(u);
+    if (!r.ok()) ctx_.stats().add(std::string("frontier.map_") + map::toString(r.status));
+    drain();
+  }
+
+  void onScan(core::LidarScan&& s) {
+    pending_.push_back(std::move(s));
+    while (static_cast<int>(pending_.size()) > max_pending_) {
+      process(pending_.front());  // the map is late: process against what we have
+      pending_.pop_front();
+      ctx_.stats().add("frontier.scans_without_map");
+    }
+    drain();
+  }
+
+  void drain() {
+    while (!pending_.empty() && replica_.hasMap() && replica_.lastStamp() >= pending_.front().stamp_ns) {
+      process(pending_.front());
+      pending_.pop_front();
+    }
+  }
+
+  void process(const core::LidarScan& scan) {
+    FrontierUpdate up;
+    {
+      auto t = ctx_.stats().time("frontier.detect");
+      up = core_->processScan(scan, replica_);
+    }
+    auto& s = ctx_.stats();
+    const FrontierStats& st = up.stats;
+    if (st.rejected) {
+      s.add("frontier.rejected_scans");
+      return;
+    }
+    ctx_.setState(replica_.hasMap() ? core::ComponentState::kRunning : core::ComponentState::kDegraded);
+    s.add("frontier.dropped_nonfinite_points", st.dropped_nonfinite);
+    s.add("frontier.dropped_out_of_range_points", st.dropped_out_of_range);
+    s.add("frontier.dropped_out_of_window_points", st.dropped_out_of_window);
+    s.set("frontier.updated_voxels", st.updated_voxels);
+    s.set("frontier.remaining_after_current", st.remaining_after_current);
+    s.set("frontier.inferred_by_history", st.inferred_by_history);
+    s.set("frontier.new_frontiers", st.new_frontiers);
+    s.set("frontier.reset_clusters", st.reset_clusters);
+    s.set("frontier.live_clusters", up.delta.total_clusters);
+    const FrontierMemory m = core_->memory();
+    s.setBytes("frontier.m_obs", m.obs_map_bytes);
+    s.setBytes("frontier.t_hist", m.hist_tree_bytes);
+    s.setBytes("frontier.m_hist", m.hist_orientation_bytes);
+    s.setBytes("frontier.env_total", m.envTotal());
+    s.setBytes("frontier.l_clu", m.cluster_queue_bytes);
+    last_stamp_ = scan.stamp_ns;
+    if (!up.delta.changed.empty() || !up.delta.removed.empty()) deltas_->write(up.delta);
+  }
+
+  node::Context& ctx_;
+  FrontierConfig cfg_;
+  std::optional<FrontierDetector> core_;
+  map::GridReplica replica_;
+  std::deque<core::LidarScan> pending_;
+  dds::Writer<msg::topics::FrontierClusters>* deltas_ = nullptr;
+  dds::Writer<msg::topics::FrontierClustersState>* state_ = nullptr;
+  double full_state_period_s_ = 1.0;
+  int max_pending_ = 4;
+  core::TimeNs last_stamp_ = 0;
+};
+
+}  // namespace slider::frontier
+
+int main(int argc, char** argv) { return slider::node::run<slider::frontier::FrontierNode>(argc, argv, "frontier"); }
