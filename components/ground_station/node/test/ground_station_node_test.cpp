@@ -1,0 +1,135 @@
+// Component test: the real slider_ground_station process on a private DDS domain, fed real
+// diag/stats, odom, sim/truth, targets/detections and planning/status samples. It must
+// auto-start the mission, flag a component whose stats stop, detect the end when the planner
+// finishes, write the report, publish END and exit 0.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "bus.h"
+#include "process.h"
+
+namespace slider::test {
+namespace {
+
+using namespace std::chrono_literals;
+namespace topics = msg::topics;
+
+core::ComponentStats stats(const char* comp, std::int32_t pid, std::uint64_t n) {
+  core::ComponentStats s;
+  s.component = comp;
+  s.pid = pid;
+  s.host = "test";
+  s.state = core::ComponentState::kRunning;
+  s.rss_bytes = 10u << 20;
+  core::StageTiming t;
+  t.name = std::string(comp) + ".detect";
+  t.count = n;
+  t.mean_ms = t.p50_ms = t.p95_ms = t.max_ms = t.last_ms = 5.0;
+  s.stages.push_back(t);
+  s.memory_bytes.push_back({"frontier.m_obs", 1000 * n});
+  return s;
+}
+
+TEST(GroundStationNode, EndsMissionWritesReportAndFlagsLostComponent) {
+  const std::uint32_t domain = randomDomain();
+  Bus bus(domain);
+  auto& stats_w = bus.writer<topics::DiagStats>();
+  auto& planner_w = bus.writer<topics::PlanningStatus>();
+  auto& truth_w = bus.writer<topics::SimTruth>();
+  auto& odom_w = bus.writer<topics::Odom>();
+  auto& cmds = bus.collect<topics::MissionCommands>();
+  auto& status = bus.collect<topics::MissionStatusTopic>();
+
+  const std::string dir = tempDir("gs_node_test");
+  const std::string run_dir = dir + "/runs/node-test";
+  Process p = Process::spawn({"slider_ground_station", "--domain", std::to_string(domain),
+                              "--set", "ground_station.run_dir=" + run_dir,
+                              "--set", "ground_station.scene=unit",
+                              "--set", "ground_station.mission.auto_start=true",
+                              "--set", "ground_station.mission.min_mission_time_s=0",
+                              "--set", "ground_station.mission.planner_finished_hold_s=0.3",
+                              "--set", "ground_station.status_period_s=0.5",
+                              "--set", "ground_station.report.plot_width_px=640",
+                              "--set", "ground_station.report.plot_height_px=480",
+                              // every section given: common/node's Config::section throws on an
+                              // absent section (yaml-cpp zombie node), see the report of issue 8
+                              "--set", "ground_station.health.lost_timeout_s=2",
+                              "--set", "ground_station.metrics.series_sample_s=0.5"},
+                             ddsEnv(domain), dir + "/gs.log");
+  ASSERT_TRUE(bus.spinUntil([&] { return !status.empty(); }, 10s)) << readFile(dir + "/gs.log");
+
+  // 3 s of "flight": frontier reports all along, sliding_map once at the start only.
+  stats_w.write(stats("sliding_map", 7, 1));
+  for (int k = 0; k < 30; ++k) {
+    core::Odometry o;
+    o.stamp_ns = k;
+    o.pose_w.position = core::Vec3(0.1 * k, 0, 1);
+    odom_w.write(o);
+    if (k % 3 == 0) stats_w.write(stats("frontier", 8, static_cast<std::uint64_t>(k)));
+    core::GroundTruth g;
+    g.stamp_ns = k;
+    g.coverage = 0.01 * k;
+    g.world_bounds_w.extend(core::Vec3(-1, -1, 0));   // an empty (infinite) box is invalid on the wire
+    g.world_bounds_w.extend(core::Vec3(10, 10, 3));
+    core::TargetTruth t;
+    t.tag_id = 3;
+    t.seen = k > 10;
+    g.targets.push_back(t);
+    truth_w.write(g);
+    bus.spinFor(100ms);
+  }
+  core::PlannerStatus ps;
+  ps.state = core::PlannerState::kFinished;
+  planner_w.write(ps);
+  ASSERT_TRUE(bus.spinUntil(
+      [&] {
+        for (const auto& c : cmds)
+          if (c.command == core::MissionCommandKind::kEnd && c.issuer == "ground_station") return true;
+        return false;
+      },
+      10s))
+      << readFile(dir + "/gs.log");
+  EXPECT_EQ(p.wait(10s), 0) << readFile(dir + "/gs.log");
+
+  const auto j = nlohmann::json::parse(readFile(run_dir + "/report.json"));
+  EXPECT_EQ(j["mission"]["state"], "finished");
+  EXPECT_NE(j["mission"]["end_reason"].get<std::string>().find("planner finished"), std::string::npos);
+  EXPECT_EQ(j["table2"]["targets_total"], 1);
+  EXPECT_EQ(j["table2"]["targets_found_geometric"], 1);
+  bool sliding_lost = false, frontier_seen = false;
+  for (const auto& c : j["health"]["components"]) {
+    if (c["component"] == "sliding_map") sliding_lost = c["lost_count"].get<int>() >= 1;
+    if (c["component"] == "frontier") frontier_seen = c["samples"].get<int>() >= 5;
+  }
+  EXPECT_TRUE(sliding_lost) << j["health"].dump();
+  EXPECT_TRUE(frontier_seen) << j["health"].dump();
+  EXPECT_TRUE(std::filesystem::exists(run_dir + "/report.md"));
+  EXPECT_TRUE(std::filesystem::exists(run_dir + "/top_view.png"));
+  EXPECT_NE(readFile(dir + "/gs.log").find("sliding_map LOST"), std::string::npos) << readFile(dir + "/gs.log");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(GroundStationNode, OneShotCommandReachesTheBus) {
+  const std::uint32_t domain = randomDomain();
+  Bus bus(domain);
+  auto& cmds = bus.collect<topics::MissionCommands>();
+  const std::string dir = tempDir("gs_node_cmd");
+  Process p = Process::spawn({"slider_ground_station", "--domain", std::to_string(domain), "--set",
+                              "ground_station.command=pause", "--set", "ground_station.command_reason=test",
+                              "--set", "ground_station.mission.auto_start=false", "--set",
+                              "ground_station.health.lost_timeout_s=2", "--set",
+                              "ground_station.metrics.series_sample_s=0.5", "--set", "ground_station.report.plots=false"},
+                             ddsEnv(domain), dir + "/gs.log");
+  ASSERT_TRUE(bus.spinUntil([&] { return !cmds.empty(); }, 10s)) << readFile(dir + "/gs.log");
+  EXPECT_EQ(cmds[0].command, core::MissionCommandKind::kPause);
+  EXPECT_EQ(cmds[0].issuer, "operator");
+  EXPECT_EQ(cmds[0].reason, "test");
+  EXPECT_EQ(p.wait(10s), 0) << readFile(dir + "/gs.log");
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace slider::test
