@@ -57,8 +57,13 @@ ApplyResult GridReplica::applyUpdate(const core::MapUpdate& u) {
   const bool same_layout = grid_ && grid_->index().resolution() == u.resolution_m &&
                            grid_->index().size() == u.window_size_i &&
                            grid_->inflationRadius() == u.inflation_radius_m;
+  if (anchored_by_stamp_ && synced_ && u.stamp_ns <= last_stamp_ns_) {
+    r.status = UpdateStatus::kStale;
+    r.reason = "not newer than the keyframe applied from the state topic";
+    return r;
+  }
   if (u.keyframe) {
-    if (synced_ && seq_diff <= 0) {
+    if (synced_ && !anchored_by_stamp_ && seq_diff <= 0) {
       r.status = UpdateStatus::kStale;
       r.reason = "keyframe seq " + std::to_string(u.seq) + " not newer than " + std::to_string(last_seq_);
       return r;
@@ -68,6 +73,7 @@ ApplyResult GridReplica::applyUpdate(const core::MapUpdate& u) {
     for (std::size_t i = 0; i < u.occupied_added.size(); i += 3)
       r.cells_added += grid_->setOccupied(Vec3i(u.occupied_added[i], u.occupied_added[i + 1], u.occupied_added[i + 2]));
     synced_ = true;
+    anchored_by_stamp_ = false;
     last_seq_ = u.seq;
     last_stamp_ns_ = u.stamp_ns;
     return r;
@@ -77,12 +83,13 @@ ApplyResult GridReplica::applyUpdate(const core::MapUpdate& u) {
     r.reason = grid_ ? "lost sync: waiting for a keyframe" : "no keyframe received yet";
     return r;
   }
-  if (seq_diff <= 0) {
+  if (anchored_by_stamp_) {
+    anchored_by_stamp_ = false;  // newer stamp (checked above): the successor of the keyframe
+  } else if (seq_diff <= 0) {
     r.status = UpdateStatus::kStale;
     r.reason = "delta seq " + std::to_string(u.seq) + " not newer than " + std::to_string(last_seq_);
     return r;
-  }
-  if (seq_diff != 1) {
+  } else if (seq_diff != 1) {
     synced_ = false;
     r.status = UpdateStatus::kNeedsKeyframe;
     r.reason = "gap: expected seq " + std::to_string(last_seq_ + 1) + ", got " + std::to_string(u.seq);
@@ -103,6 +110,26 @@ ApplyResult GridReplica::applyUpdate(const core::MapUpdate& u) {
     r.cells_added += grid_->setOccupied(Vec3i(u.occupied_added[i], u.occupied_added[i + 1], u.occupied_added[i + 2]));
   last_seq_ = u.seq;
   last_stamp_ns_ = u.stamp_ns;
+  return r;
+}
+
+ApplyResult GridReplica::applyKeyframe(const core::MapUpdate& keyframe) {
+  if (!keyframe.keyframe) {
+    ApplyResult r;
+    r.status = UpdateStatus::kInvalid;
+    r.reason = "applyKeyframe() needs a keyframe";
+    return r;
+  }
+  if (synced_ && keyframe.stamp_ns <= last_stamp_ns_) {
+    ApplyResult r;
+    r.status = UpdateStatus::kStale;
+    r.reason = "keyframe not newer than the current state";
+    return r;
+  }
+  synced_ = false;  // forget the numbering: applyUpdate() takes it as a fresh keyframe
+  anchored_by_stamp_ = false;
+  ApplyResult r = applyUpdate(keyframe);
+  if (r.ok()) anchored_by_stamp_ = true;
   return r;
 }
 

@@ -121,6 +121,29 @@ TEST(GridReplica, MalformedUpdatesAreRejected) {
   EXPECT_EQ(r.applyUpdate(layout).status, UpdateStatus::kNeedsKeyframe);
 }
 
+TEST(GridReplica, KeyframeFromTheStateTopicIsAnchoredByStamp) {
+  GridReplica r;
+  auto k = base(3, true);  // seq of the map/keyframe writer, unrelated to map/update's
+  k.stamp_ns = 1000;
+  add(k.occupied_added, Vec3i(-3, 2, 0));
+  ASSERT_TRUE(r.applyKeyframe(k).ok());
+  auto old = base(40, false);
+  old.stamp_ns = 1000;  // the delta that came before the keyframe: stale
+  EXPECT_EQ(r.applyUpdate(old).status, UpdateStatus::kStale);
+  auto next = base(41, false);
+  next.stamp_ns = 1100;
+  add(next.occupied_added, Vec3i(0, 0, 0));
+  ASSERT_TRUE(r.applyUpdate(next).ok());
+  EXPECT_TRUE(r.isOccupied(Vec3i(0, 0, 0)));
+  auto after = base(42, false);
+  after.stamp_ns = 1200;
+  EXPECT_TRUE(r.applyUpdate(after).ok());
+  auto gap = base(44, false);  // from here on the numbering of map/update rules again
+  gap.stamp_ns = 1400;
+  EXPECT_EQ(r.applyUpdate(gap).status, UpdateStatus::kNeedsKeyframe);
+  EXPECT_EQ(r.applyKeyframe(base(5, false)).status, UpdateStatus::kInvalid);  // not a keyframe
+}
+
 TEST(GridReplica, RaycastAndBoxQueryOnReplica) {
   GridReplica r;
   auto k = base(1, true);

@@ -40,12 +40,16 @@ class SlidingMapNode {
     s.get("misses_to_clear", c.misses_to_clear, {0, 16});
     s.get("min_range_m", c.min_range_m, {0.0, 200.0}, "m");
     s.get("max_range_m", c.max_range_m, {1e-3, 200.0}, "m");
-    auto ps = s.section("point_store");
-    ps.get("enabled", c.point_store_enabled);
-    ps.get("leaf_m", c.point_store.leaf_m, {1e-3, 10.0}, "m");
-    std::string backend = "nanoflann";
-    ps.getChoice("backend", backend, {"nanoflann", "brute_force"});
-    c.point_store.backend = backend == "nanoflann" ? PointStoreBackend::kNanoflann : PointStoreBackend::kBruteForce;
+    // Only entered when present: common/node's Section::section() on a missing key of a map
+    // section throws yaml-cpp's InvalidNode (assignment to a zombie node; reported upstream).
+    if (s.has("point_store")) {
+      auto ps = s.section("point_store");
+      ps.get("enabled", c.point_store_enabled);
+      ps.get("leaf_m", c.point_store.leaf_m, {1e-3, 10.0}, "m");
+      std::string backend = "nanoflann";
+      ps.getChoice("backend", backend, {"nanoflann", "brute_force"});
+      c.point_store.backend = backend == "nanoflann" ? PointStoreBackend::kNanoflann : PointStoreBackend::kBruteForce;
+    }
     s.get("keyframe_period_s", keyframe_period_s_, {0.0, 3600.0}, "s");
     s.get("slide_on_odom", slide_on_odom_);
     c.validate();
@@ -105,11 +109,13 @@ class SlidingMapNode {
   }
 
   node::Context& ctx_;
+  // Declared before map_: readConfig() (which initialises map_) sets them, and a member
+  // declared later would be re-initialised to its default afterwards.
+  double keyframe_period_s_ = 1.0;
+  bool slide_on_odom_ = false;
   SlidingMap map_;
   dds::Writer<msg::topics::MapUpdates>* updates_ = nullptr;
   dds::Writer<msg::topics::MapKeyframe>* keyframes_ = nullptr;
-  double keyframe_period_s_ = 1.0;
-  bool slide_on_odom_ = false;
   bool published_any_ = false;
   core::TimeNs last_keyframe_ns_ = 0;
 };

@@ -48,6 +48,11 @@ class GridReplica final : public core::OccupancyQuery {
   GridReplica() = default;
 
   ApplyResult applyUpdate(const core::MapUpdate& u);
+  // A keyframe from ANOTHER numbering (the transient-local map/keyframe topic: the DDS writer
+  // stamps its own per-topic seq). Resets to it and accepts as its successor the first delta
+  // whose stamp is newer than the keyframe's (that delta's seq becomes the reference). A delta
+  // lost right after it goes unnoticed until the next in-sequence keyframe on map/update.
+  ApplyResult applyKeyframe(const core::MapUpdate& keyframe);
 
   // True after a keyframe and while every delta since then arrived in order.
   [[nodiscard]] bool synced() const { return synced_; }
@@ -84,6 +89,7 @@ class GridReplica final : public core::OccupancyQuery {
  private:
   std::optional<OccupancyGrid> grid_;
   bool synced_ = false;
+  bool anchored_by_stamp_ = false;  // after applyKeyframe(): successor found by stamp
   std::uint32_t last_seq_ = 0;
   core::TimeNs last_stamp_ns_ = 0;
 };
