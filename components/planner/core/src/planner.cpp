@@ -112,12 +112,20 @@ PlannerOutput Planner::planAlong(const PlannerInput& in, const PlanStart& s, con
   return out;
 }
 
-PlannerOutput Planner::replan(const PlannerInput& in) {
+PlannerOutput Planner::replan(const PlannerInput& in) { return planSelected(in, selectGoal(in)); }
+
+PlannerOutput Planner::selectGoal(const PlannerInput& in) {
   validateInput(in, true);
-  ++replans_;
   PlannerOutput out;
   const PlanStart s = startState(in);
   out.selection = selector_.select(s.position_w, s.velocity_w, s.yaw_rad, *in.clusters, *in.paths);
+  return out;
+}
+
+PlannerOutput Planner::planSelected(const PlannerInput& in, PlannerOutput out) {
+  validateInput(in, true);
+  ++replans_;
+  const PlanStart s = startState(in);
   out.status.stamp_ns = in.now_ns;
   out.status.tour = out.selection.tour;
   out.status.remaining_frontier_clusters = out.selection.remaining_frontier_clusters;

@@ -58,6 +58,10 @@ class Planner {
   // Full replan: select a goal, plan toward it. Throws std::invalid_argument when a required
   // input is missing or the odometry is not finite.
   PlannerOutput replan(const PlannerInput& in);
+  // replan() in two steps, so that a node can time them separately (Sel. / local planning):
+  // replan(in) == planSelected(in, selectGoal(in)).
+  PlannerOutput selectGoal(const PlannerInput& in);
+  PlannerOutput planSelected(const PlannerInput& in, PlannerOutput selected);
   // Plan to an explicit goal (e.g. return home). Throws std::invalid_argument on a non-finite goal.
   PlannerOutput planToGoal(const PlannerInput& in, const Vec3& goal_w, double goal_yaw_rad);
   // True when the part of the current trajectory still ahead hits the inflated map.

@@ -1,0 +1,177 @@
+// slider_planner: viewpoint/clusters + topology/graph + map (map/update + map/keyframe into a
+// GridReplica) + odom -> planning/trajectory + planning/status.
+//
+// A timer (replan_period_s) runs one replan: global selection (stage planner.select = Sel.)
+// and local planning (stage planner.local). A map update that blocks the trajectory being
+// flown triggers an immediate replan. mission/command PAUSE brakes and holds, RESUME goes on,
+// RETURN_HOME flies to the first odometry position.
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "slider/map/grid_replica.h"
+#include "slider/node/context.h"
+#include "slider/planner/planner.h"
+
+namespace slider::planner {
+
+class PlannerNode {
+ public:
+  explicit PlannerNode(node::Context& ctx) : ctx_(ctx) {
+    auto c = ctx.config();
+    std::string mode = "tour";
+    c.getChoice("mode", mode, {"tour", "greedy"});
+    c.get("replan_period_s", replan_period_s_, {0.01, 10.0}, "s");
+    c.get("replan_deviation_m", cfg_.replan_deviation_m, {0.01, 10.0}, "m");
+    auto lim = c.section("limits");
+    lim.get("v_max", cfg_.local.v_max, {0.1, 20.0}, "m/s");
+    lim.get("a_max", cfg_.local.a_max, {0.1, 30.0}, "m/s^2");
+    lim.get("yaw_rate_max", cfg_.local.yaw_rate_max, {0.1, 10.0}, "rad/s");
+    auto sel = c.section("selection");
+    sel.get("w_yaw", cfg_.selector.w_yaw, {0.0, 10.0});
+    sel.get("w_direction", cfg_.selector.w_direction, {0.0, 10.0}, "s/rad");
+    sel.get("hysteresis_ratio", cfg_.selector.hysteresis_ratio, {0.01, 1.0});
+    sel.get("goal_reached_dist_m", cfg_.selector.goal_reached_dist_m, {0.01, 10.0}, "m");
+    sel.get("goal_reached_yaw_rad", cfg_.selector.goal_reached_yaw_rad, {0.01, 3.14159}, "rad");
+    sel.get("graph_attach_radius_m", paths_cfg_.attach_radius_m, {0.1, 1000.0}, "m");
+    auto loc = c.section("local");
+    loc.get("horizon_m", cfg_.local.horizon_m, {0.5, 200.0}, "m");
+    loc.get("window_margin_m", cfg_.local.window_margin_m, {0.0, 20.0}, "m");
+    loc.get("astar_resolution_m", cfg_.local.astar_resolution_m, {0.05, 2.0}, "m");
+    loc.get("corridor_max_grow_m", cfg_.local.corridor_max_grow_m, {0.1, 20.0}, "m");
+    loc.get("yaw_view_dist_m", cfg_.local.yaw_view_dist_m, {0.0, 100.0}, "m");
+    cfg_.selector.mode = mode == "greedy" ? SelectionMode::kGreedyNearest : SelectionMode::kTour;
+    cfg_.selector.v_max = cfg_.local.v_max;
+    cfg_.selector.yaw_rate_max = cfg_.local.yaw_rate_max;
+    cfg_.validate();
+    paths_cfg_.validate();
+    planner_.emplace(cfg_);
+    paths_ = std::make_unique<TopoGraphPaths>(graph_, &replica_, paths_cfg_);
+
+    traj_out_ = &ctx.advertise<msg::topics::PlanningTrajectory>();
+    status_out_ = &ctx.advertise<msg::topics::PlanningStatus>();
+    ctx.subscribe<msg::topics::MapUpdates>([this](core::MapUpdate&& u) { onMap(u); });
+    ctx.subscribe<msg::topics::MapKeyframe>([this](core::MapUpdate&& u) { onMap(u); });
+    ctx.subscribe<msg::topics::Odom>([this](core::Odometry&& o) {
+      if (!have_odom_) home_ = o.pose_w.position;
+      odom_ = std::move(o);
+      have_odom_ = true;
+    });
+    ctx.subscribe<msg::topics::ViewpointClusters>([this](core::ViewpointClusterSet&& s) {
+      clusters_ = std::move(s);
+      have_clusters_ = true;
+    });
+    ctx.subscribe<msg::topics::TopologyGraph>([this](core::TopoGraph&& g) {
+      try {
+        graph_ = std::move(g);
+        paths_ = std::make_unique<TopoGraphPaths>(graph_, &replica_, paths_cfg_);
+      } catch (const std::invalid_argument&) {
+        ctx_.stats().add("planner.dropped_bad_graph");
+        graph_ = core::TopoGraph{};
+        paths_ = std::make_unique<TopoGraphPaths>(graph_, &replica_, paths_cfg_);
+      }
+    });
+    ctx.onMissionCommand([this](const core::MissionCommand& m) {
+      if (m.command == core::MissionCommandKind::kPause) paused_ = true;
+      if (m.command == core::MissionCommandKind::kResume) { paused_ = false; returning_ = false; }
+      if (m.command == core::MissionCommandKind::kReturnHome) { returning_ = true; paused_ = false; }
+    });
+    ctx.every(replan_period_s_, [this](node::TimeNs now) { replan(now); });
+  }
+
+ private:
+  void onMap(const core::MapUpdate& u) {
+    const auto r = replica_.applyUpdate(u);
+    if (!r.ok()) {
+      ctx_.stats().add(std::string("map.") + map::toString(r.status));
+      return;
+    }
+    if (have_traj_ && planner_->isBlocked(current_, replica_, ctx_.now())) {
+      ctx_.stats().add("planner.blocked_replans");
+      replan(ctx_.now());
+    }
+  }
+
+  void replan(node::TimeNs now) {
+    if (!have_odom_) return;
+    PlannerInput in;
+    in.now_ns = now;
+    in.odometry = odom_;
+    in.clusters = &clusters_;
+    in.paths = paths_.get();
+    in.map = &replica_;
+    in.current = have_traj_ ? &current_ : nullptr;
+    PlannerOutput out;
+    try {
+      if (paused_) {
+        auto t = ctx_.stats().time("planner.local");
+        PlanStart s;
+        s.position_w = odom_.pose_w.position;
+        s.velocity_w = odom_.velocity_w;
+        s.yaw_rad = odom_.pose_w.yaw();
+        if (have_traj_ && now >= current_.start_time_ns) {
+          const auto st = current_.evaluate(now);
+          s.position_w = st.position; s.velocity_w = st.velocity; s.acceleration_w = st.acceleration;
+          s.yaw_rad = st.yaw; s.yaw_rate = st.yaw_rate;
+        }
+        auto br = planner_->localPlanner().brake(s, in.current, replica_, now);
+        out.trajectory = std::move(br.trajectory);
+        out.status.state = core::PlannerState::kPaused;
+        out.status.detail = "paused by mission command";
+      } else if (returning_) {
+        auto t = ctx_.stats().time("planner.local");
+        out = planner_->planToGoal(in, home_, odom_.pose_w.yaw());
+      } else {
+        if (!have_clusters_) return;  // nothing to select from yet (idle)
+        {
+          auto t = ctx_.stats().time("planner.select");
+          out = planner_->selectGoal(in);
+        }
+        auto t = ctx_.stats().time("planner.local");
+        out = planner_->planSelected(in, std::move(out));
+      }
+    } catch (const std::invalid_argument& e) {
+      ctx_.stats().add("planner.rejected_input");  // e.g. NaN odometry: keep the last trajectory
+      return;
+    }
+    auto& st = ctx_.stats();
+    st.add("planner.astar_expansions", static_cast<std::uint64_t>(out.local.astar_expansions));
+    st.set("planner.corridor_boxes", static_cast<std::uint64_t>(out.local.corridor_boxes));
+    st.set("planner.refine_iterations", static_cast<std::uint64_t>(out.local.refine_iterations));
+    if (out.local.failure != LocalFailure::kNone) st.add(std::string("planner.failed.") + toString(out.local.failure));
+    out.trajectory.stamp_ns = now;
+    out.trajectory.seq = seq_;
+    out.status.stamp_ns = now;
+    out.status.seq = seq_++;
+    current_ = out.trajectory;
+    have_traj_ = true;
+    traj_out_->write(out.trajectory);
+    status_out_->write(out.status);
+  }
+
+  node::Context& ctx_;
+  PlannerConfig cfg_;
+  TopoGraphPathsConfig paths_cfg_;
+  std::optional<Planner> planner_;
+  map::GridReplica replica_;
+  core::TopoGraph graph_;
+  std::unique_ptr<TopoGraphPaths> paths_;
+  dds::Writer<msg::topics::PlanningTrajectory>* traj_out_ = nullptr;
+  dds::Writer<msg::topics::PlanningStatus>* status_out_ = nullptr;
+  core::ViewpointClusterSet clusters_;
+  bool have_clusters_ = false;
+  core::Odometry odom_;
+  bool have_odom_ = false;
+  core::Vec3 home_ = core::Vec3::Zero();
+  core::Trajectory current_;
+  bool have_traj_ = false;
+  bool paused_ = false, returning_ = false;
+  double replan_period_s_ = 0.1;
+  std::uint32_t seq_ = 0;
+};
+
+}  // namespace slider::planner
+
+int main(int argc, char** argv) { return slider::node::run<slider::planner::PlannerNode>(argc, argv, "planner"); }
