@@ -4,7 +4,7 @@
 #
 #   scripts/netns_test.sh [--dds lan_multicast|lan_unicast] [--bin DIR] [--world W] [--seed N]
 #       [--mode lockstep|realtime|scaled:R] [--time-limit S] [--cut SECONDS] [--cut-at SECONDS]
-#       [--out DIR] [--probe] [--keep]
+#       [--out DIR] [--compare RUN_DIR] [--probe] [--keep]
 #
 # Mission mode (default): companion.sh --sim in the companion namespace, ground_station.sh in
 #   the other; waits for the mission end, checks the run report, prints the bytes/s across the
@@ -12,6 +12,8 @@
 #   --cut S      take the link down for S seconds, --cut-at seconds after start (default 60):
 #                checks the drone side keeps flying (odom keeps arriving on the companion side)
 #                and the ground side catches up (odom arrives again; recovery time printed).
+#   --compare D  print scripts/compare_runs of a single-host run D (run_sim.sh, same world and
+#                seed) next to this run, to compare the results.
 # Probe mode (--probe): no mission, only the DDS probe (slider_dds_probe, which keeps running
 #   after its count: stopped with SIGINT after 6 s): discovery and
 #   delivery across the veth with the profile, traffic of a subscribed vs an unsubscribed
@@ -22,7 +24,7 @@ set -uo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 
 profile=lan_multicast bin="" world=forest seed=1 mode=lockstep time_limit=1800 cut=0 cut_at=60
-out="$ROOT/runs" probe=0 keep=0
+out="$ROOT/runs" probe=0 keep=0 compare=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --dds) profile=$2; shift 2 ;;
@@ -34,6 +36,7 @@ while [ $# -gt 0 ]; do
     --cut) cut=$2; shift 2 ;;
     --cut-at) cut_at=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
+    --compare) compare=$2; shift 2 ;;
     --probe) probe=1; shift ;;
     --keep) keep=1; shift ;;
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
@@ -218,5 +221,9 @@ fi
 echo "netns_test: link traffic over ${dur}s: companion->ground $((tx1 - tx0)) B = $(rate $((tx1 - tx0)) $dur) B/s;" \
   "ground->companion $((rx1 - rx0)) B = $(rate $((rx1 - rx0)) $dur) B/s (per-second samples: $run_dir/link.csv)"
 awk -F, 'NR > 2 { d = $2 - p; if (d > m) m = d } { p = $2 } END { if (NR > 2) print "netns_test: peak companion->ground " m " B/s" }' "$run_dir/link.csv"
+if [ -n "$compare" ] && [ -f "$run_dir/report.json" ]; then
+  echo "netns_test: single host ($compare) vs two namespaces ($run_dir):"
+  python3 "$ROOT/scripts/compare_runs" --label single-host --label netns "$compare" "$run_dir"
+fi
 echo "netns_test: $( [ $fail -eq 0 ] && echo PASSED || echo FAILED) (logs: $run_dir/logs/)"
 exit $fail
