@@ -10,8 +10,9 @@
 #   the other; waits for the mission end, checks the run report, prints the bytes/s across the
 #   link in each direction (from the veth counters, sampled every second into link.csv).
 #   --cut S      take the link down for S seconds, --cut-at seconds after start (default 60):
-#                checks the drone side keeps flying (odom keeps arriving on the companion side)
-#                and the ground side catches up (odom arrives again; recovery time printed).
+#                checks the drone side keeps flying (odom keeps arriving and changing on the
+#                companion side), the ground station's mission time freezes, and it catches up
+#                when the link returns (its mission time advances again; recovery time printed).
 #   --compare D  print scripts/compare_runs of a single-host run D (run_sim.sh, same world and
 #                seed) next to this run, to compare the results.
 # Probe mode (--probe): no mission, only the DDS probe (slider_dds_probe, which keeps running
@@ -174,10 +175,9 @@ gs=$LAST_PID
 start_in "$NA" "$run_dir/logs/companion.sh.log" "$ROOT/launch_scripts/companion.sh" --dds "$profile" \
   --domain "$domain" --run-dir "$run_dir" --mode "$mode" --world "$world" --seed "$seed" --sim
 comp=$LAST_PID
-if [ "$cut" -gt 0 ]; then  # odom watchers on both sides (sim clock not needed: they only count)
-  start_in "$NA" "$run_dir/logs/odom_companion.log" "$bin/slider_dds_probe" --set probe.mode=sub_odom --set "probe.out_file=$run_dir/odom_companion.txt"
-  start_in "$NB" "$run_dir/logs/odom_ground.log" "$bin/slider_dds_probe" --set probe.mode=sub_odom --set "probe.out_file=$run_dir/odom_ground.txt"
-fi
+# Mission time as the ground station last printed it (status line "t=12.3s"), "" if none yet.
+gs_time() { tr '\r' '\n' <"$run_dir/logs/ground_station/ground_station.log" 2>/dev/null | grep -o 't=[0-9.]*s' | tail -n 1 | tr -d 'ts='; }
+gt() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a > b) }'; }
 
 echo "t_s,companion_tx_bytes,companion_rx_bytes" >"$run_dir/link.csv"
 tx0=$(ctr tx_bytes) rx0=$(ctr rx_bytes) start=$SECONDS
@@ -186,15 +186,28 @@ while kill -0 "$gs" 2>/dev/null; do
   el=$((SECONDS - start))
   echo "$el,$(ctr tx_bytes),$(ctr rx_bytes)" >>"$run_dir/link.csv"
   if [ "$cut" -gt 0 ] && [ $cut_done -eq 0 ] && [ $el -ge "$cut_at" ]; then
-    a0=$(nlines "$run_dir/odom_companion.txt"); b0=$(nlines "$run_dir/odom_ground.txt")
-    echo "netns_test: t=${el}s link DOWN for ${cut}s"
-    link_down; sleep "$cut"
-    a1=$(nlines "$run_dir/odom_companion.txt"); b1=$(nlines "$run_dir/odom_ground.txt")
-    link_up; tup=$(date +%s.%N); echo "netns_test: link UP"
+    g0=$(gs_time)
+    echo "netns_test: t=${el}s link DOWN for ${cut}s (ground station at mission time ${g0:-?} s)"
+    link_down
+    # Watch odometry on the drone side while the link is down. The watcher (slider_dds_probe)
+    # lives only while the link is down, so the ground station never sees it as a component.
+    start_in "$NA" "$run_dir/logs/odom_companion.log" "$bin/slider_dds_probe" --set probe.mode=sub_odom \
+      --set "probe.out_file=$run_dir/odom_during_cut.txt"
+    watcher=$LAST_PID
+    sleep 2; a0=$(nlines "$run_dir/odom_during_cut.txt"); x0=$(tail -n 1 "$run_dir/odom_during_cut.txt" 2>/dev/null | cut -d' ' -f3)
+    sleep $((cut > 3 ? cut - 3 : 1)); a1=$(nlines "$run_dir/odom_during_cut.txt"); x1=$(tail -n 1 "$run_dir/odom_during_cut.txt" 2>/dev/null | cut -d' ' -f3)
+    kill -INT -- "-$watcher" 2>/dev/null; sleep 1
+    g1=$(gs_time)
+    link_up; tup=$(date +%s.%N); echo "netns_test: link UP (ground station at ${g1:-?} s; drone odom x ${x0:-?} -> ${x1:-?} during the cut)"
     for _ in $(seq 1200); do
-      if [ "$(nlines "$run_dir/odom_ground.txt")" -gt "$b1" ]; then rec=$(awk -v a="$tup" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }'); break; fi
+      g2=$(gs_time)
+      if [ -n "$g2" ] && [ -n "$g1" ] && gt "$g2" "$(awk -v a="$g1" 'BEGIN { print a + 1 }')"; then
+        rec=$(awk -v a="$tup" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }'); break
+      fi
+      kill -0 "$gs" 2>/dev/null || break
       sleep 0.1
     done
+    echo "netns_test: ground station mission time ${g1:-?} s -> ${g2:-?} s, ${rec:-no} catch-up after link up"
     cut_done=1
   fi
   if [ $((SECONDS - start)) -gt $((time_limit + 600)) ]; then echo "netns_test: ground station still running after the time limit"; break; fi
@@ -207,13 +220,17 @@ kill -0 "$comp" 2>/dev/null; comp_alive=$?
 
 echo "netns_test: results"
 check "ground station exited 0 (got $gs_rc)" [ "$gs_rc" -eq 0 ]
-check "run report written ($run_dir/report.md, report.json)" [ -f "$run_dir/report.md" ] && [ -f "$run_dir/report.json" ]
+report_ok=1; [ -f "$run_dir/report.md" ] && [ -f "$run_dir/report.json" ] || report_ok=0
+check "run report written ($run_dir/report.md, report.json)" [ $report_ok -eq 1 ]
 check "companion side ended within 30 s of the ground station" [ $comp_alive -ne 0 ]
 if [ "$cut" -gt 0 ]; then
   if [ $cut_done -eq 1 ]; then
-    check "drone side kept flying during the cut (companion odom $a0 -> $a1)" [ "$a1" -gt "$a0" ]
-    check "ground side cut off (ground odom $b0 -> $b1 during the cut)" [ $((b1 - b0)) -le 5 ]
-    check "ground station caught up after the link returned (after ${rec:-never} s)" [ -n "$rec" ]
+    check "drone side kept running during the cut (odom on the companion side: $a0 -> $a1 samples)" [ "$a1" -gt "$a0" ]
+    moved=0; [ -n "${x0:-}" ] && [ "${x0:-}" != "${x1:-}" ] && moved=1
+    check "drone side kept moving during the cut (odom x ${x0:-?} -> ${x1:-?})" [ $moved -eq 1 ]
+    frozen=0; [ -n "$g0" ] && [ -n "$g1" ] && ! gt "$g1" "$(awk -v a="$g0" 'BEGIN { print a + 2 }')" && frozen=1
+    check "ground station frozen during the cut (mission time ${g0:-?} -> ${g1:-?} s)" [ $frozen -eq 1 ]
+    check "ground station caught up after the link returned (after ${rec:-never} s; status every ground_station.status_period_s)" [ -n "$rec" ]
   else
     check "link cut happened (mission shorter than --cut-at $cut_at s)" false
   fi
