@@ -9,6 +9,7 @@ frontier:
   cluster: {lambda1: 1.0, lambda2: 1.0, threshold: -0.35, neighbor_radius_m: 0.35,
             max_normal_dev_deg: 60.0, max_extent_m: 4.0, min_voxels: 5,
             single_update_box: false, grow_in_place: false}
+  surface: {max_normal_z: 0.8, min_z_m: 0.2, max_z_m: 1000000.0}   # target-relevant surfaces only (floors/ceilings never frontiers)
   recheck_radius_m: 12.0     # m, [0, 100]
   recheck_nearby_clusters: true
   full_state_period_s: 1.0   # s, [0.1, 600]

@@ -91,7 +91,7 @@ echo "run_sim: world=$world seed=$seed mode=$mode variant=$variant domain=$domai
 } >"$run_dir/run.yaml"
 
 launch ground_station --set "ground_station.run_dir=$run_dir" --set "ground_station.run_label=$variant" \
-  --set "ground_station.time_limit_s=$time_limit" --set "ground_station.world=$world" --set "ground_station.seed=$seed"
+  --set "ground_station.mission.time_limit_s=$time_limit" --set "ground_station.scene=$world"
 for c in "${onboard[@]}"; do launch "$c"; done
 sim_sets=()
 for s in "${world_sets[@]}" "${mode_sets[@]}"; do sim_sets+=(--set "$s"); done

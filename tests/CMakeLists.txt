@@ -8,3 +8,6 @@ slider_add_node(NAME slider_dds_probe SOURCES tools/dds_probe.cpp)
 
 slider_add_test(NAME dds_transport_test LABEL component SOURCES component/dds_transport_test.cpp
   DEPS slider_test_support TIMEOUT 120)
+
+slider_add_test(NAME mission_quick_test LABEL integration SOURCES integration/mission_quick_test.cpp
+  DEPS slider_test_support nlohmann_json::nlohmann_json TIMEOUT 1600)

@@ -14,7 +14,10 @@
   <Domain Id="any">
     <General>
       <Interfaces>
-        <NetworkInterface address="${SLIDER_DDS_IFACE:-10.200.0.0}" multicast="true"/>
+        <!-- lo first: processes on one host keep talking (and can start) while the link is
+             down; the link interface is optional for the same reason. -->
+        <NetworkInterface name="lo" multicast="true"/>
+        <NetworkInterface address="${SLIDER_DDS_IFACE:-10.200.0.0}" multicast="true" presence_required="false"/>
       </Interfaces>
       <AllowMulticast>spdp</AllowMulticast>
     </General>

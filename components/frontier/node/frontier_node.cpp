@@ -45,6 +45,10 @@ class FrontierNode {
     cl.get("min_voxels", cfg_.min_cluster_voxels, {1, 100000}, "voxels");
     cl.get("single_update_box", cfg_.single_update_box);
     cl.get("grow_in_place", cfg_.grow_clusters_in_place);
+    auto surf = c.section("surface");
+    surf.get("max_normal_z", cfg_.surface_max_normal_z, {0.0, 1.0});
+    surf.get("min_z_m", cfg_.surface_min_z_m, {-1e6, 1e6}, "m");
+    surf.get("max_z_m", cfg_.surface_max_z_m, {-1e6, 1e6}, "m");
     c.get("recheck_radius_m", cfg_.recheck_radius_m, {0.0, 100.0}, "m");
     c.get("recheck_nearby_clusters", cfg_.recheck_nearby_clusters);
     c.get("full_state_period_s", full_state_period_s_, {0.1, 600.0}, "s");

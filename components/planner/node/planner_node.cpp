@@ -25,6 +25,9 @@ class PlannerNode {
     c.getChoice("mode", mode, {"tour", "greedy"});
     c.get("replan_period_s", replan_period_s_, {0.01, 10.0}, "s");
     c.get("replan_deviation_m", cfg_.replan_deviation_m, {0.01, 10.0}, "m");
+    c.get("max_stuck_replans", cfg_.max_stuck_replans, {1, 1000}, "replans");
+    c.get("progress_timeout_s", cfg_.progress_timeout_s, {0.0, 600.0}, "s");
+    c.get("progress_min_m", cfg_.progress_min_m, {0.01, 10.0}, "m");
     auto lim = c.section("limits");
     lim.get("v_max", cfg_.local.v_max, {0.1, 20.0}, "m/s");
     lim.get("a_max", cfg_.local.a_max, {0.1, 30.0}, "m/s^2");

@@ -32,6 +32,9 @@ void SensorFov::validate(const std::string& prefix) const {
 }
 
 void FrontierConfig::validate() const {
+  range(surface_max_normal_z, 0.0, 1.0, "surface_max_normal_z");
+  require(finite(surface_min_z_m) && finite(surface_max_z_m) && surface_min_z_m < surface_max_z_m, "surface_min_z_m",
+          "must be finite and < surface_max_z_m");
   range(voxel_size_m, 0.05, 2.0, "voxel_size_m");
   range(max_range_m, 0.0, 100.0, "max_range_m", true);
   lidar.validate("lidar");

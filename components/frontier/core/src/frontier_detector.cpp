@@ -56,7 +56,10 @@ FrontierDetector::SensorPoses FrontierDetector::posesFromBody(const core::Pose& 
   return SensorPoses{body_w, body_w * cfg_.lidar_in_body, body_w * cfg_.camera_in_body};
 }
 
-FrontierTier FrontierDetector::tierOf(const ObsVoxel& v) {
+FrontierTier FrontierDetector::tierOf(const ObsVoxel& v, const core::Vec3& center) const {
+  if (center.z() < cfg_.surface_min_z_m || center.z() > cfg_.surface_max_z_m ||
+      std::abs(static_cast<double>(v.normal.z())) > cfg_.surface_max_normal_z)
+    return FrontierTier::kNone;  // not a surface a target can be on
   if (v.lidar != Quality::kGood) return FrontierTier::kLidar;
   if (v.camera != Quality::kGood) return FrontierTier::kCamera;
   return FrontierTier::kNone;
@@ -419,7 +422,7 @@ core::Aabb FrontierDetector::ObtainUpdateFrontier(FrontierStats& st) {
   for (std::size_t i = 0; i < upd_.size() + nearby_changed_.size(); ++i) {
     const ScanVoxel& sv = i < upd_.size() ? upd_[i] : nearby_changed_[i - upd_.size()];
     ObsVoxel& v = *sv.obs;
-    const FrontierTier tier = tierOf(v);
+    const FrontierTier tier = tierOf(v, sv.center);
     if (tier == v.recorded) continue;
     if (v.recorded != FrontierTier::kNone) {
       if (auto it = owner_.find(sv.key); it != owner_.end()) {
@@ -688,7 +691,7 @@ void FrontierDetector::ReCheckObservation(const SensorPoses& cur, const core::Oc
     evaluateCurrentWithRaycast(cur, b.center, *v, grid);
     if (!v->wellObserved()) evaluateHistory(b.key, *v, grid, st);
     if (!v->wellObserved()) MarkPtFrontier(*v);
-    const FrontierTier tier = tierOf(*v);
+    const FrontierTier tier = tierOf(*v, b.center);
     v->recorded = tier;
     if (tier == FrontierTier::kNone) {
       ++st.recheck_resolved;

@@ -12,6 +12,10 @@ void PlannerConfig::validate() const {
     throw std::invalid_argument("PlannerConfig.replan_deviation_m must be in (0, 10]");
   if (max_stuck_replans < 1 || max_stuck_replans > 1000)
     throw std::invalid_argument("PlannerConfig.max_stuck_replans must be in [1, 1000]");
+  if (!(std::isfinite(progress_timeout_s) && progress_timeout_s >= 0.0 && progress_timeout_s <= 600.0))
+    throw std::invalid_argument("PlannerConfig.progress_timeout_s must be in [0, 600]");
+  if (!(std::isfinite(progress_min_m) && progress_min_m > 0.0 && progress_min_m <= 10.0))
+    throw std::invalid_argument("PlannerConfig.progress_min_m must be in (0, 10]");
 }
 
 std::vector<Vec3> truncatePath(const std::vector<Vec3>& path_w, double length_m) {
@@ -150,6 +154,17 @@ PlannerOutput Planner::planSelected(const PlannerInput& in, PlannerOutput out) {
       }
     } else {
       stuck_count_ = 0;
+    }
+    // No progress toward the same goal for progress_timeout_s: give it up.
+    const double dist = (s.position_w - out.selection.goal.position_w).norm();
+    if (fid != progress_goal_ || dist < progress_best_m_ - cfg_.progress_min_m) {
+      progress_goal_ = fid;
+      progress_best_m_ = dist;
+      progress_since_ns_ = in.now_ns;
+    } else if (cfg_.progress_timeout_s > 0.0 && core::toSec(in.now_ns - progress_since_ns_) > cfg_.progress_timeout_s) {
+      selector_.abandonGoal();
+      progress_goal_ = 0;
+      out.status.detail += "; goal abandoned: no progress for " + std::to_string(cfg_.progress_timeout_s) + " s";
     }
   }
   out.trajectory.id = next_id_++;

@@ -92,6 +92,14 @@ struct FrontierConfig {
   // Normal estimation: PCA over the scan points in the voxel's neighbourhood (27 voxels);
   // below this many points the normal falls back to the direction towards the sensor.
   int normal_min_points = 5;             // [3, 1000]
+  // Target-relevant surfaces only (targets hang on near-vertical obstacle surfaces inside the
+  // flight band): a voxel whose centre is outside [surface_min_z_m, surface_max_z_m] or whose
+  // normal has |n_z| > surface_max_normal_z (floors, ceilings, tops) is never a frontier.
+  // Without it the ground right under the robot, outside the camera's [-50, 50] deg FoV,
+  // stays a camera frontier for ever. 1.0 / +-inf disables the filter.
+  double surface_max_normal_z = 0.8;     // [0, 1]
+  double surface_min_z_m = 0.2;          // m, world z
+  double surface_max_z_m = 1e6;          // m, world z, > surface_min_z_m
 
   void validate() const;
 };

@@ -150,7 +150,7 @@ class FrontierDetector {
   [[nodiscard]] SensorPoses posesFromBody(const core::Pose& body_w) const;
   void estimateNormal(const ScanVoxel& sv, const core::Vec3& sensor_pos, ObsVoxel& v) const;
   void evaluateHistory(VoxelKey key, ObsVoxel& v, const core::OccupancyQuery& grid, FrontierStats& st);
-  [[nodiscard]] static FrontierTier tierOf(const ObsVoxel& v);
+  [[nodiscard]] FrontierTier tierOf(const ObsVoxel& v, const core::Vec3& center) const;
   bool evaluateCurrentWithRaycast(const SensorPoses& cur, const core::Vec3& c, ObsVoxel& v,
                                   const core::OccupancyQuery& grid) const;
   [[nodiscard]] bool surfaceInGrid(const core::Vec3& c, const core::OccupancyQuery& grid) const;

@@ -25,6 +25,12 @@ struct PlannerConfig {
   // After this many consecutive stuck replans toward the same goal the goal is abandoned
   // (its frontier cluster skipped), range [1, 1000].
   int max_stuck_replans = 10;
+  // A goal toward which the robot has not come closer by progress_min_m within
+  // progress_timeout_s of mission time is abandoned too (e.g. a viewpoint the local planner
+  // keeps approaching but cannot reach, or one the robot hovers next to without the
+  // cluster resolving). 0 disables it. (s), [0, 600]; (m), (0, 10].
+  double progress_timeout_s = 8.0;
+  double progress_min_m = 0.5;
   void validate() const;
 };
 
@@ -85,6 +91,10 @@ class Planner {
   std::uint32_t replans_ = 0, failed_ = 0;
   int stuck_count_ = 0;
   std::uint32_t stuck_goal_ = 0;
+  // Progress toward the current goal (progress_timeout_s).
+  std::uint32_t progress_goal_ = 0;
+  double progress_best_m_ = 0.0;
+  core::TimeNs progress_since_ns_ = 0;
 };
 
 }  // namespace slider::planner

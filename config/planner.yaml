@@ -1,0 +1,25 @@
+# planner: hierarchical target selection + local trajectory planning. Every key is optional; values are the defaults.
+planner:
+  mode: tour                    # tour (ATSP over VCs, SLIDER) | greedy (nearest viewpoint)
+  replan_period_s: 0.1          # s, [0.01, 10]: replan period (>= 10 Hz)
+  replan_deviation_m: 0.5       # m, [0.01, 10]: farther from the trajectory -> start from odometry
+  max_stuck_replans: 10         # replans, [1, 1000]: consecutive stuck replans before a goal is abandoned
+  progress_timeout_s: 8.0       # s, [0, 600]: no approach by progress_min_m for this long -> goal abandoned (0 = off)
+  progress_min_m: 0.5           # m, [0.01, 10]
+  limits:
+    v_max: 5.0                  # m/s, [0.1, 20]
+    a_max: 5.0                  # m/s^2, [0.1, 30]
+    yaw_rate_max: 1.5           # rad/s, [0.1, 10]
+  selection:
+    w_yaw: 1.0                  # [0, 10]: weight of the yaw time in the transition cost
+    w_direction: 0.5            # s/rad, [0, 10]: penalty for turning away from the current velocity
+    hysteresis_ratio: 0.8       # [0.01, 1]: switch goal only when the new tour costs < ratio * keep cost
+    goal_reached_dist_m: 0.6    # m, [0.01, 10]
+    goal_reached_yaw_rad: 0.4   # rad, [0.01, pi]
+    graph_attach_radius_m: 8.0  # m, [0.1, 1000]: query points connect to graph nodes within this
+  local:
+    horizon_m: 12.0             # m, [0.5, 200]: reference path kept this far
+    window_margin_m: 1.0        # m, [0, 20]: local goal this far inside the map window
+    astar_resolution_m: 0.2     # m, [0.05, 2]: guide path A* cell size
+    corridor_max_grow_m: 2.0    # m, [0.1, 20]: box growth beyond its seed per side
+    yaw_view_dist_m: 3.0        # m, [0, 100]: turn to the goal yaw within this distance
