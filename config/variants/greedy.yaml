@@ -1,0 +1,3 @@
+# Greedy nearest-frontier target selection (Yamauchi-style) instead of the ATSP tour.
+planner:
+  mode: greedy
