@@ -18,10 +18,7 @@
   <Domain Id="any">
     <General>
       <Interfaces>
-        <!-- lo first: processes on one host keep talking (and can start) while the link is
-             down; the link interface is optional for the same reason. -->
-        <NetworkInterface address="${SLIDER_DDS_IFACE:-10.200.0.0}" multicast="false" presence_required="false"/>
-        <NetworkInterface name="lo" multicast="false"/>
+        <NetworkInterface address="${SLIDER_DDS_IFACE:-10.200.0.0}" multicast="false"/>
       </Interfaces>
       <AllowMulticast>false</AllowMulticast>
     </General>
@@ -29,7 +26,6 @@
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>19</MaxAutoParticipantIndex>
       <Peers>
-        <Peer address="127.0.0.1"/>  <!-- processes on this host, also while the link is down -->
         <Peer address="${SLIDER_DDS_PEER1:-10.200.0.1}"/>
         <Peer address="${SLIDER_DDS_PEER2:-10.200.0.2}"/>
       </Peers>
