@@ -90,7 +90,9 @@ echo "run_sim: world=$world seed=$seed mode=$mode variant=$variant domain=$domai
   echo "git_commit: $(git -C "$SLIDER_ROOT" rev-parse HEAD 2>/dev/null || echo unknown)"
 } >"$run_dir/run.yaml"
 
+commit=$(git -C "$SLIDER_ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)
 launch ground_station --set "ground_station.run_dir=$run_dir" --set "ground_station.run_label=$variant" \
+  --set "ground_station.git_commit=$commit" \
   --set "ground_station.mission.time_limit_s=$time_limit" --set "ground_station.scene=$world"
 for c in "${onboard[@]}"; do launch "$c"; done
 sim_sets=()

@@ -11,3 +11,5 @@ slider_add_test(NAME dds_transport_test LABEL component SOURCES component/dds_tr
 
 slider_add_test(NAME mission_quick_test LABEL integration SOURCES integration/mission_quick_test.cpp
   DEPS slider_test_support nlohmann_json::nlohmann_json TIMEOUT 1600)
+
+slider_add_bench(NAME dds_bench SOURCES bench/dds_bench.cpp DEPS slider_test_support nlohmann_json::nlohmann_json CLI11::CLI11)
