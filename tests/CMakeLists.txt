@@ -10,6 +10,6 @@ slider_add_test(NAME dds_transport_test LABEL component SOURCES component/dds_tr
   DEPS slider_test_support TIMEOUT 120)
 
 slider_add_test(NAME mission_quick_test LABEL integration SOURCES integration/mission_quick_test.cpp
-  DEPS slider_test_support nlohmann_json::nlohmann_json TIMEOUT 1600)
+  DEPS slider_test_support nlohmann_json::nlohmann_json TIMEOUT 3100)
 
 slider_add_bench(NAME dds_bench SOURCES bench/dds_bench.cpp DEPS slider_test_support nlohmann_json::nlohmann_json CLI11::CLI11)

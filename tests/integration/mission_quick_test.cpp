@@ -1,7 +1,5 @@
-// The quick end-to-end mission (issue 10's --quick mode): the whole stack, each component a
-// real process, in lockstep on the forest world, one seed. Asserts on outcomes only: the
-// mission ends because no frontier is left (not by a time limit), every target is found,
-// no collision, no limit violation. Times are reported, never asserted.
+// End-to-end missions: the whole stack, each component a real process, in lockstep on the
+// forest world. Asserts on outcomes only (safety, health, targets found), never on times.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -16,34 +14,69 @@ namespace {
 
 using namespace std::chrono_literals;
 
-TEST(MissionQuick, ForestLockstepFindsEveryTargetSafely) {
+struct MissionRun {
+  int rc = -1;
+  std::string log;
+  nlohmann::json report;
+};
+
+MissionRun runMission(const std::vector<std::string>& extra, std::chrono::seconds wall_limit) {
   const std::string out = tempDir("slider_mission");
-  const char* seed_env = std::getenv("SLIDER_QUICK_SEED");
-  const std::string seed = seed_env ? seed_env : "1";
   auto env = ddsEnv(randomDomain());
   env["SLIDER_BIN_DIR"] = binDir();
-  Process run = Process::spawn({sourceDir() + "/launch_scripts/run_sim.sh", "--world", "forest", "--seed", seed, "--mode",
-                                "lockstep", "--out", out, "--run-id", "quick", "--domain", env["SLIDER_DOMAIN"],
-                                "--time-limit", "1500"},
-                               env, out + "/run_sim.log");
-  const int rc = run.wait(1500s);
-  const std::string log = readFile(out + "/run_sim.log");
-  ASSERT_EQ(rc, 0) << log;
+  std::vector<std::string> argv{sourceDir() + "/launch_scripts/run_sim.sh", "--world", "forest", "--mode", "lockstep",
+                                "--out", out, "--run-id", "quick", "--domain", env["SLIDER_DOMAIN"], "--no-camera"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  Process run = Process::spawn(argv, env, out + "/run_sim.log");
+  MissionRun m;
+  m.rc = run.wait(wall_limit);
+  m.log = readFile(out + "/run_sim.log");
   std::ifstream in(out + "/quick/report.json");
-  ASSERT_TRUE(in) << "no report.json\n" << log;
-  nlohmann::json r;
-  ASSERT_NO_THROW(r = nlohmann::json::parse(in));
-  std::cout << "[mission] exploration_time_s=" << r["table2"]["exploration_time_s"]
-            << " distance_m=" << r["table2"]["flight_distance_m"] << " velocity=" << r["table2"]["average_velocity_mps"]
-            << " found=" << r["table2"]["targets_found_geometric"] << "/" << r["table2"]["targets_total"]
-            << " perceived=" << r["table2"]["targets_found_perception"] << " end=" << r["mission"]["end_reason"] << std::endl;
-  EXPECT_EQ(r["mission"]["state"], "finished") << r["mission"].dump();
-  EXPECT_EQ(r["mission"]["end_reason"].get<std::string>().find("time limit"), std::string::npos) << r["mission"].dump();
-  EXPECT_GT(r["table2"]["targets_total"].get<int>(), 0);
-  EXPECT_EQ(r["table2"]["targets_found_geometric"], r["table2"]["targets_total"]);
-  EXPECT_EQ(r["safety"]["collisions"], 0);
-  EXPECT_EQ(r["safety"]["velocity_violations"], 0);
-  EXPECT_EQ(r["safety"]["acceleration_violations"], 0);
+  if (in) m.report = nlohmann::json::parse(in, nullptr, false);
+  if (!m.report.is_discarded() && m.report.is_object())
+    std::cout << "[mission] exploration_time_s=" << m.report["table2"]["exploration_time_s"]
+              << " distance_m=" << m.report["table2"]["flight_distance_m"]
+              << " velocity=" << m.report["table2"]["average_velocity_mps"]
+              << " found=" << m.report["table2"]["targets_found_geometric"] << "/" << m.report["table2"]["targets_total"]
+              << " end=" << m.report["mission"]["end_reason"] << std::endl;
+  return m;
+}
+
+void expectSafeAndHealthy(const MissionRun& m) {
+  ASSERT_EQ(m.rc, 0) << m.log;
+  ASSERT_TRUE(m.report.is_object()) << "no or corrupt report.json\n" << m.log;
+  EXPECT_EQ(m.report["mission"]["state"], "finished") << m.report["mission"].dump();
+  EXPECT_EQ(m.report["safety"]["collisions"], 0);
+  EXPECT_EQ(m.report["safety"]["velocity_violations"], 0);
+  EXPECT_EQ(m.report["safety"]["acceleration_violations"], 0);
+  EXPECT_EQ(m.log.find("restart #"), std::string::npos) << "a component crashed:\n" << m.log;
+  EXPECT_EQ(m.report["table2"]["targets_total"], 16);
+}
+
+// Default-suite version: a bounded slice of the forest mission (200 s of sim time, about
+// two minutes here). Every component must stay up, the vehicle must fly and find targets,
+// never collide, never exceed the limits, and the run report must be complete.
+TEST(MissionQuick, ForestLockstepSliceFliesSafelyAndFindsTargets) {
+  const MissionRun m = runMission({"--seed", "1", "--time-limit", "200"}, std::chrono::seconds(900));
+  expectSafeAndHealthy(m);
+  if (!m.report.is_object()) return;
+  EXPECT_GT(m.report["table2"]["flight_distance_m"].get<double>(), 100.0);
+  EXPECT_GE(m.report["table2"]["targets_found_geometric"].get<int>(), 2);
+  EXPECT_GT(m.report["table4"]["frontier_detect_count"].get<int>(), 1000);
+}
+
+// Issue 10's --quick outcome: the mission ends with every target found. Long (a whole
+// forest search): runs when SLIDER_FULL_MISSION=1 (scripts/bench_paper.sh --quick runs
+// the same mission through the benchmark path).
+TEST(MissionQuick, ForestLockstepFindsEveryTarget) {
+  if (!std::getenv("SLIDER_FULL_MISSION")) GTEST_SKIP() << "set SLIDER_FULL_MISSION=1 to fly the whole forest mission";
+  const MissionRun m = runMission({"--seed", "1", "--time-limit", "1500", "--set",
+                                   "ground_station.mission.end_on_all_targets_found=true"},
+                                  std::chrono::seconds(3000));
+  expectSafeAndHealthy(m);
+  if (!m.report.is_object()) return;
+  EXPECT_EQ(m.report["table2"]["targets_found_geometric"], m.report["table2"]["targets_total"]);
+  EXPECT_EQ(m.report["mission"]["end_reason"].get<std::string>().find("time limit"), std::string::npos);
 }
 
 }  // namespace
