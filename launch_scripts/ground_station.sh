@@ -96,7 +96,8 @@ echo "ground_station: mode=$mode domain=$domain dds=$CYCLONEDDS_URI$([ $with_sim
 
 # Keys as read by components/ground_station/node/ground_station_node.cpp.
 launch ground_station "${clock_args[@]}" --set "ground_station.run_dir=$run_dir" --set "ground_station.run_label=$variant" \
-  --set "ground_station.mission.time_limit_s=$time_limit" --set "ground_station.scene=$world"
+  --set "ground_station.mission.time_limit_s=$time_limit" --set "ground_station.scene=$world" \
+  --set "ground_station.git_commit=$(git -C "$SLIDER_ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)"
 if [ $with_sim -eq 1 ]; then
   echo "ground_station: WARNING: simulator on the ground side: lidar/points and camera/images cross the link" >&2
   onboard=(sliding_map frontier viewpoint topology planner)
