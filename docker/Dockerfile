@@ -27,9 +27,12 @@ RUN cmake --preset release -DSLIDER_BUILD_TESTS=${BUILD_TESTS} -DSLIDER_BUILD_BE
  && find build/release/bin -maxdepth 1 -type f -name 'slider_*' -perm -u+x -exec cp {} /out/bin/ \; \
  && ls /out/bin
 # The Debian packages that own every shared library the binaries need (usrmerge: try both
-# /usr/lib/... and /lib/...), minus the -dev packages.
+# /usr/lib/... and /lib/...; alternatives such as libblas.so.3: the resolved path), minus the
+# -dev packages.
 RUN for f in $(ldd /out/bin/* | awk '/=> \// { print $3 }' | sort -u); do \
+      g=$(readlink -f "$f"); \
       dpkg -S "$f" 2>/dev/null || dpkg -S "${f#/usr}" 2>/dev/null || dpkg -S "/usr$f" 2>/dev/null \
+        || dpkg -S "$g" 2>/dev/null || dpkg -S "${g#/usr}" 2>/dev/null \
         || { echo "no package owns $f" >&2; exit 1; }; \
     done | cut -d: -f1 | sort -u | grep -v -- '-dev$' >/out/runtime-packages.txt \
  && cat /out/runtime-packages.txt

@@ -12,15 +12,17 @@
 #   6. tears everything down (containers, network, volumes, dockerd)
 #
 #   scripts/compose_test.sh [--world W] [--seed N] [--time-limit S] [--jobs N] [--out DIR]
-#       [--skip-build] [--no-load-wait] [--smoke]
+#       [--skip-build] [--no-load-wait] [--smoke] [--prebuilt [DIR]]
 #   --skip-build   use the slider-dds:latest already in the private engine's store
 #   --smoke        no mission: builds only slider_dds_probe (BUILD_TESTS=ON) and checks two
 #                  containers of the image talk over DDS through the host-network override
+#   --prebuilt     no compilation in docker: docker/Dockerfile.prebuilt packs the host's binaries
+#                  (default build/release/bin; Debian 12 build) into the same runtime layout
 #   --no-load-wait build even if the 1-minute load average is above 3 (default: wait up to 30 min)
 # Exit code: 0 = passed.
 set -uo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
-world=forest seed=1 time_limit=1800 jobs=2 out="$ROOT/runs" skip_build=0 load_wait=1 smoke=0
+world=forest seed=1 time_limit=1800 jobs=2 out="$ROOT/runs" skip_build=0 load_wait=1 smoke=0 prebuilt=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --world) world=$2; shift 2 ;;
@@ -31,7 +33,8 @@ while [ $# -gt 0 ]; do
     --skip-build) skip_build=1; shift ;;
     --no-load-wait) load_wait=0; shift ;;
     --smoke) smoke=1; shift ;;
-    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+    --prebuilt) if [ $# -gt 1 ] && [ "${2#--}" = "$2" ]; then prebuilt=$2; shift 2; else prebuilt="$ROOT/build/release/bin"; shift; fi ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     *) echo "compose_test: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -107,7 +110,24 @@ if [ $smoke -eq 1 ]; then
   image=slider-dds:smoke
   build_args+=(--build-arg BUILD_TESTS=ON --build-arg BUILD_TARGETS=slider_dds_probe)
 fi
-if [ $skip_build -eq 0 ] || ! "$DOCKER" image inspect "$image" >/dev/null 2>&1; then
+if [ -n "$prebuilt" ]; then
+  image=slider-dds:prebuilt
+  [ -x "$prebuilt/slider_ground_station" ] || { say "no binaries in $prebuilt"; exit 2; }
+  ctx=$(mktemp -d /tmp/slider_ctx.XXXXXX)
+  mkdir -p "$ctx/bin" "$ctx/docker"
+  for f in "$prebuilt"/slider_*; do [ -f "$f" ] && [ -x "$f" ] && cp "$f" "$ctx/bin/"; done
+  cp -r "$ROOT/config" "$ROOT/launch_scripts" "$ctx/"; cp -r "$ROOT/docker/cyclonedds" "$ctx/docker/"
+  for f in $(ldd "$ctx"/bin/* | awk '/=> \// { print $3 }' | sort -u); do
+    g=$(readlink -f "$f")  # alternatives (libblas.so.3 -> /etc/alternatives -> ...)
+    dpkg -S "$f" 2>/dev/null || dpkg -S "${f#/usr}" 2>/dev/null || dpkg -S "/usr$f" 2>/dev/null \
+      || dpkg -S "$g" 2>/dev/null || dpkg -S "${g#/usr}" 2>/dev/null || echo "no package owns $f" >&2
+  done | cut -d: -f1 | sort -u | grep -v -- '-dev$' >"$ctx/runtime-packages.txt"
+  say "building $image from $prebuilt ($(ls "$ctx/bin" | wc -l) binaries, $(wc -l <"$ctx/runtime-packages.txt") runtime packages)"
+  t0=$SECONDS
+  DOCKER_BUILDKIT=0 "$DOCKER" build --network host -f "$ROOT/docker/Dockerfile.prebuilt" -t "$image" "$ctx" \
+    >"$STATE/build.log" 2>&1 || { say "image build failed (tail of $STATE/build.log):"; tail -30 "$STATE/build.log"; exit 1; }
+  say "built $image in $((SECONDS - t0)) s, $("$DOCKER" image inspect -f '{{.Size}}' "$image" | awk '{ printf "%.0f MB", $1 / 1e6 }')"
+elif [ $skip_build -eq 0 ] || ! "$DOCKER" image inspect "$image" >/dev/null 2>&1; then
   if [ $load_wait -eq 1 ]; then
     for _ in $(seq 180); do
       load=$(cut -d' ' -f1 /proc/loadavg)
