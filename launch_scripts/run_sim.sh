@@ -52,7 +52,9 @@ onboard=(sliding_map frontier viewpoint topology planner)
 [ $perception -eq 1 ] && onboard+=(perception)
 clock_args=(--clock sim)
 case "$mode" in
-  lockstep) clock_args+=(--lockstep); mode_sets=("sim.clock.mode=lockstep") ;;
+  # In lockstep, diag/stats come once per second of SIM time, which on a loaded machine can
+  # be slower than real time: the ground station's wall-clock loss detector gets more slack.
+  lockstep) clock_args+=(--lockstep); mode_sets=("sim.clock.mode=lockstep"); sets=("ground_station.health.lost_timeout_s=10" "${sets[@]+"${sets[@]}"}") ;;
   realtime) mode_sets=("sim.clock.mode=realtime") ;;
   scaled:*) mode_sets=("sim.clock.mode=scaled" "sim.clock.rate=${mode#scaled:}") ;;
   *) die "--mode: expected lockstep, realtime or scaled:RATE" ;;
