@@ -75,6 +75,8 @@ services:
       - ground_station.scene=${SLIDER_WORLD:-forest}
       - --set
       - ground_station.mission.time_limit_s=${SLIDER_TIME_LIMIT_S:-1800}
+      - --set    # lockstep: diag/stats come once per second of sim time (as run_sim.sh sets it)
+      - ground_station.health.lost_timeout_s=10
     volumes:
       - ${SLIDER_RUNS:-runs}:/runs
 
