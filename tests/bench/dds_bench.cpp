@@ -58,7 +58,7 @@ int pong(std::uint32_t domain, double seconds) {
 }
 
 template <class Ping, class Pong>
-nlohmann::json measure(dds::Participant& p, const typename Ping::Core& sample, int n, const char* what) {
+nlohmann::json measure(dds::Participant& p, const typename Ping::Core& sample, int n, const char* what, double bytes) {
   dds::Writer<Ping> w(p);
   std::size_t got = 0;
   dds::Reader<Pong> r(p, [&](typename Pong::Core&&) { ++got; });
@@ -82,20 +82,34 @@ nlohmann::json measure(dds::Participant& p, const typename Ping::Core& sample, i
   }
   std::sort(rtt_us.begin(), rtt_us.end());
   auto pct = [&](double q) { return rtt_us.empty() ? 0.0 : rtt_us[static_cast<std::size_t>(q * static_cast<double>(rtt_us.size() - 1))]; };
-  // Throughput: a burst of writes, echoed back, until all arrive.
+  // Throughput: write a burst as fast as the (reliable, depth-16) writer accepts, count the
+  // echoes until none arrives for 0.5 s; rate = echoes / time to the last echo.
   const std::size_t before = got;
-  const int burst = n;
   const auto t0 = Clock::now();
-  for (int i = 0; i < burst; ++i) w.write(sample);
-  while (got < before + static_cast<std::size_t>(burst) && Clock::now() - t0 < std::chrono::seconds(20)) ex.spinOnce(DDS_MSECS(50));
-  const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+  auto last = t0;
+  for (int i = 0; i < n; ++i) {
+    w.write(sample);
+    const std::size_t g = got;
+    ex.spinOnce(0);
+    if (got != g) last = Clock::now();
+  }
+  for (;;) {
+    const std::size_t g = got;
+    ex.spinOnce(DDS_MSECS(500));
+    if (got == g) break;
+    last = Clock::now();
+  }
+  const double secs = std::max(1e-9, std::chrono::duration<double>(last - t0).count());
   nlohmann::json j{{"what", what},
                    {"samples", rtt_us.size()},
                    {"rtt_p50_us", pct(0.5)},
                    {"rtt_p95_us", pct(0.95)},
                    {"rtt_min_us", rtt_us.empty() ? 0.0 : rtt_us.front()},
                    {"one_way_p50_us_est", pct(0.5) / 2},
-                   {"burst_echo_msgs_per_s", static_cast<double>(got - before) / secs}};
+                   {"burst_written", n},
+                   {"burst_echoed", got - before},
+                   {"burst_echo_msgs_per_s", static_cast<double>(got - before) / secs},
+                   {"burst_echo_MB_per_s", static_cast<double>(got - before) * bytes / secs / 1e6}};
   std::cout << j.dump() << std::endl;
   return j;
 }
@@ -125,8 +139,8 @@ int main(int argc, char** argv) {
   core::Odometry odom;
   nlohmann::json j;
   j["config"] = std::getenv("CYCLONEDDS_URI");
-  j["scan_20k"] = measure<t::BenchScanPing, t::BenchScanPong>(p, scan, n, "LidarScan 20000 points (240 KB)");
-  j["odometry"] = measure<t::BenchOdomPing, t::BenchOdomPong>(p, odom, n, "Odometry");
+  j["scan_20k"] = measure<t::BenchScanPing, t::BenchScanPong>(p, scan, n, "LidarScan 20000 points (240 KB)", 240000.0);
+  j["odometry"] = measure<t::BenchOdomPing, t::BenchOdomPong>(p, odom, n, "Odometry", 120.0);
   std::filesystem::create_directories(out);
   std::ofstream(out + "/dds_bench.json") << j.dump(2) << "\n";
   std::cout << "dds_bench: wrote " << out << "/dds_bench.json" << std::endl;
