@@ -42,7 +42,10 @@ done
 
 [ -x "$SLIDER_BIN_DIR/slider_ground_station" ] || die "no $SLIDER_BIN_DIR/slider_ground_station (build first)"
 case "$mode" in
-  lockstep) clock_args=(--clock sim); mode_sets=("sim.clock.mode=lockstep") ;;
+  # lockstep: diag/stats come once per second of sim time, slower than wall time on a loaded
+  # machine: a longer health timeout, as run_sim.sh sets it.
+  lockstep) clock_args=(--clock sim); mode_sets=("sim.clock.mode=lockstep")
+            sets=("ground_station.health.lost_timeout_s=10" "${sets[@]+"${sets[@]}"}") ;;
   realtime) clock_args=(--clock sim); mode_sets=("sim.clock.mode=realtime") ;;
   scaled:*) clock_args=(--clock sim); mode_sets=("sim.clock.mode=scaled" "sim.clock.rate=${mode#scaled:}") ;;
   real) clock_args=(--clock system); mode_sets=()
