@@ -19,7 +19,10 @@ namespace pt = slider::perception::testing;
 TEST(PerceptionNode, PublishesConfirmedTargetFromImagesAndOdom) {
   const std::string dir = tempDir("slider_perception");
   const std::uint32_t domain = randomDomain();
-  Process node = Process::spawn({"slider_perception"}, ddsEnv(domain), dir + "/perception.log");
+  // The rendered tags use the test renderer's default size; tell the detector (the shipped
+  // config matches the simulator's tags instead).
+  const std::string tag_size = "perception.detector.tag_size_m=" + std::to_string(pt::TagPlacement{}.tag_size_m);
+  Process node = Process::spawn({"slider_perception", "--set", tag_size}, ddsEnv(domain), dir + "/perception.log");
   Bus bus(domain);
   auto& odom_w = bus.writer<msg::topics::Odom>();
   auto& image_w = bus.writer<msg::topics::CameraImages>();
