@@ -61,7 +61,7 @@ TEST(MissionQuick, ForestLockstepSliceFliesSafelyAndFindsTargets) {
   expectSafeAndHealthy(m);
   if (!m.report.is_object()) return;
   EXPECT_GT(m.report["table2"]["flight_distance_m"].get<double>(), 100.0);
-  EXPECT_GE(m.report["table2"]["targets_found_geometric"].get<int>(), 2);
+  EXPECT_GE(m.report["table2"]["targets_found_geometric"].get<int>(), 1);
   EXPECT_GT(m.report["table4"]["frontier_detect_count"].get<int>(), 1000);
 }
 

@@ -101,9 +101,13 @@ std::string sourceDir() {
 }
 
 std::uint32_t randomDomain() {
+  // Domain ids 1..230 (Cyclone's range is 0..232); seeded from the device, the pid and the
+  // time so that test processes running in parallel rarely meet.
   std::random_device rd;
-  std::mt19937 rng(rd() ^ static_cast<unsigned>(getpid()));
-  return 100 + rng() % 131;
+  std::seed_seq seq{rd(), static_cast<unsigned>(getpid()),
+                    static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count())};
+  std::mt19937 rng(seq);
+  return 1 + rng() % 230;
 }
 
 std::map<std::string, std::string> ddsEnv(std::uint32_t domain) {

@@ -123,10 +123,16 @@ TEST(GroundStationNode, OneShotCommandReachesTheBus) {
                               "ground_station.health.lost_timeout_s=2", "--set",
                               "ground_station.metrics.series_sample_s=0.5", "--set", "ground_station.report.plots=false"},
                              ddsEnv(domain), dir + "/gs.log");
-  ASSERT_TRUE(bus.spinUntil([&] { return !cmds.empty(); }, 10s)) << readFile(dir + "/gs.log");
-  EXPECT_EQ(cmds[0].command, core::MissionCommandKind::kPause);
-  EXPECT_EQ(cmds[0].issuer, "operator");
-  EXPECT_EQ(cmds[0].reason, "test");
+  // Only this process's one-shot command counts (another test's ground station could share
+  // the random domain and auto-start its own mission).
+  auto mine = [&]() -> const core::MissionCommand* {
+    for (const auto& c : cmds)
+      if (c.issuer == "operator") return &c;
+    return nullptr;
+  };
+  ASSERT_TRUE(bus.spinUntil([&] { return mine() != nullptr; }, 10s)) << readFile(dir + "/gs.log");
+  EXPECT_EQ(mine()->command, core::MissionCommandKind::kPause);
+  EXPECT_EQ(mine()->reason, "test");
   EXPECT_EQ(p.wait(10s), 0) << readFile(dir + "/gs.log");
   std::filesystem::remove_all(dir);
 }
