@@ -51,18 +51,7 @@ case "$mode" in
         [ $with_sim -eq 1 ] && die "--mode real runs no simulator (drop --sim)" ;;
   *) die "--mode: expected lockstep, realtime, scaled:RATE or real" ;;
 esac
-case "$world" in
-  forest|garage|campus) world_sets=("sim.world.kind=$world") ;;
-  file:*) world_sets=("sim.world.kind=file" "sim.world.map_path=${world#file:}") ;;
-  *) die "--world: unknown world '$world'" ;;
-esac
-scenario_cfg=()
-[ -f "$SLIDER_CONFIG_DIR/scenarios/${world%%:*}.yaml" ] && scenario_cfg=(--config "$SLIDER_CONFIG_DIR/scenarios/${world%%:*}.yaml")
-variant_cfg=()
-if [ "$variant" != slider ]; then
-  [ -f "$SLIDER_CONFIG_DIR/variants/$variant.yaml" ] || die "--variant: no config/variants/$variant.yaml"
-  variant_cfg=(--config "$SLIDER_CONFIG_DIR/variants/$variant.yaml")
-fi
+resolve_world_and_variant "$world" "$variant"
 
 [ -n "$run_dir" ] || run_dir="$SLIDER_ROOT/runs/$(date +%Y%m%d-%H%M%S)-companion"
 logdir="$run_dir/logs/companion"
@@ -71,10 +60,6 @@ rm -f "$logdir/.stopping"
 export SLIDER_DOMAIN=$domain
 dds_profile "$profile"
 
-sets_for() {
-  local c=$1 s
-  for s in "${sets[@]+"${sets[@]}"}"; do [ "${s%%.*}" = "$c" ] && printf -- '--set\0%s\0' "$s"; done
-}
 launch() {
   local c=$1; shift
   local extra=() cfg=()

@@ -56,18 +56,7 @@ esac
 # link); the simulator itself, when run here, is the lockstep coordinator.
 sim_clock_args=(--clock sim)
 [ "$mode" = lockstep ] && sim_clock_args+=(--lockstep)
-case "$world" in
-  forest|garage|campus) world_sets=("sim.world.kind=$world") ;;
-  file:*) world_sets=("sim.world.kind=file" "sim.world.map_path=${world#file:}") ;;
-  *) die "--world: unknown world '$world'" ;;
-esac
-scenario_cfg=()
-[ -f "$SLIDER_CONFIG_DIR/scenarios/${world%%:*}.yaml" ] && scenario_cfg=(--config "$SLIDER_CONFIG_DIR/scenarios/${world%%:*}.yaml")
-variant_cfg=()
-if [ "$variant" != slider ]; then
-  [ -f "$SLIDER_CONFIG_DIR/variants/$variant.yaml" ] || die "--variant: no config/variants/$variant.yaml"
-  variant_cfg=(--config "$SLIDER_CONFIG_DIR/variants/$variant.yaml")
-fi
+resolve_world_and_variant "$world" "$variant"
 
 [ -n "$run_dir" ] || run_dir="$SLIDER_ROOT/runs/$(date +%Y%m%d-%H%M%S)-$world-$variant-s$seed"
 logdir="$run_dir/logs/ground_station"
@@ -76,10 +65,6 @@ rm -f "$logdir/.stopping"
 export SLIDER_DOMAIN=$domain
 dds_profile "$profile"
 
-sets_for() {
-  local c=$1 s
-  for s in "${sets[@]+"${sets[@]}"}"; do [ "${s%%.*}" = "$c" ] && printf -- '--set\0%s\0' "$s"; done
-}
 launch() {
   local c=$1; shift
   local extra=() cfg=()

@@ -57,3 +57,29 @@ stop_all() {
   for p in "${SUPERVISED_PIDS[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
 }
+
+# resolve_world_and_variant WORLD VARIANT: sets world_sets (sim --set values),
+# scenario_cfg and variant_cfg (--config arguments) for every launcher.
+resolve_world_and_variant() {
+  local world=$1 variant=$2 scen
+  case "$world" in
+    forest|garage|campus) world_sets=("sim.world.kind=$world") ;;
+    file:*) world_sets=("sim.world.kind=file" "sim.world.map_path=${world#file:}") ;;
+    *) die "--world: unknown world '$world'" ;;
+  esac
+  scen="$SLIDER_CONFIG_DIR/scenarios/${world%%:*}.yaml"
+  scenario_cfg=()
+  [ -f "$scen" ] && scenario_cfg=(--config "$scen")
+  variant_cfg=()
+  if [ "$variant" != slider ]; then
+    [ -f "$SLIDER_CONFIG_DIR/variants/$variant.yaml" ] || die "--variant: no config/variants/$variant.yaml"
+    variant_cfg=(--config "$SLIDER_CONFIG_DIR/variants/$variant.yaml")
+  fi
+}
+
+# sets_for COMPONENT: the --set overrides from the global array `sets` whose first key is
+# COMPONENT, NUL-separated as "--set" "key=value" pairs (read with mapfile -d '').
+sets_for() {
+  local c=$1 s
+  for s in "${sets[@]+"${sets[@]}"}"; do [ "${s%%.*}" = "$c" ] && printf -- '--set\0%s\0' "$s"; done
+}

@@ -34,19 +34,7 @@ while [ $# -gt 0 ]; do
 done
 
 [ -x "$SLIDER_BIN_DIR/slider_sim" ] || die "no binaries in $SLIDER_BIN_DIR (build first: scripts/build.sh)"
-case "$world" in
-  forest|garage|campus) world_sets=("sim.world.kind=$world") ;;
-  file:*) world_sets=("sim.world.kind=file" "sim.world.map_path=${world#file:}") ;;
-  *) die "--world: unknown world '$world'" ;;
-esac
-scenario_cfg=()
-scen_name=${world%%:*}
-[ -f "$SLIDER_CONFIG_DIR/scenarios/$scen_name.yaml" ] && scenario_cfg=(--config "$SLIDER_CONFIG_DIR/scenarios/$scen_name.yaml")
-variant_cfg=()
-if [ "$variant" != slider ]; then
-  [ -f "$SLIDER_CONFIG_DIR/variants/$variant.yaml" ] || die "--variant: no config/variants/$variant.yaml"
-  variant_cfg=(--config "$SLIDER_CONFIG_DIR/variants/$variant.yaml")
-fi
+resolve_world_and_variant "$world" "$variant"
 
 onboard=(sliding_map frontier viewpoint topology planner)
 [ $perception -eq 1 ] && onboard+=(perception)
@@ -70,11 +58,6 @@ mkdir -p "$logdir" || die "cannot create $logdir"
 export SLIDER_DOMAIN=$domain
 dds_profile "$profile"
 
-# Per-component overrides from --set (routed by their first key).
-sets_for() {
-  local c=$1 s
-  for s in "${sets[@]+"${sets[@]}"}"; do [ "${s%%.*}" = "$c" ] && printf -- '--set\0%s\0' "$s"; done
-}
 launch() {
   local c=$1; shift
   local extra=()
