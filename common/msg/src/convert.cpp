@@ -84,20 +84,34 @@ bool nameOk(const char* s) { return s == nullptr || std::strlen(s) <= slider_com
 
 // ---- clock ---------------------------------------------------------------------------
 
-void toIdl(const core::ClockTick& in, slider_clock_ClockTick& out, Arena&) {
+namespace {
+void fillTopicCounts(dds_sequence_slider_clock_TopicCount& seq, const std::vector<core::TopicCount>& v, Arena& arena) {
+  auto* b = allocSeq(seq, v.size(), arena);
+  for (std::size_t i = 0; i < v.size(); ++i) { b[i].topic = cstr(v[i].topic); b[i].last_seq = v[i].last_seq; }
+}
+void getTopicCounts(const dds_sequence_slider_clock_TopicCount& seq, std::vector<core::TopicCount>& v) {
+  v.resize(seq._length);
+  for (std::uint32_t i = 0; i < seq._length; ++i) v[i] = {str(seq._buffer[i].topic), seq._buffer[i].last_seq};
+}
+}  // namespace
+
+void toIdl(const core::ClockTick& in, slider_clock_ClockTick& out, Arena& arena) {
   setHeader(out.header, in.sim_time_ns, 0);
   out.sim_time_ns = in.sim_time_ns;
   out.step = in.step;
   out.mode = static_cast<std::uint8_t>(in.mode);
   out.rate = in.rate;
+  fillTopicCounts(out.released, in.released, arena);
 }
 std::string fromIdl(const slider_clock_ClockTick& in, core::ClockTick& out) {
   if (in.mode > slider_clock_MODE_LOCKSTEP) return "mode: unknown value " + std::to_string(in.mode);
   if (!finite(in.rate) || in.rate <= 0) return "rate: must be finite and > 0";
+  if (in.released._length > slider_diag_MAX_ENTRIES) return tooLong("released", in.released._length, slider_diag_MAX_ENTRIES);
   out.sim_time_ns = in.sim_time_ns;
   out.step = in.step;
   out.mode = static_cast<core::ClockMode>(in.mode);
   out.rate = in.rate;
+  getTopicCounts(in.released, out.released);
   return {};
 }
 
@@ -105,12 +119,8 @@ void toIdl(const core::LockstepAck& in, slider_clock_LockstepAck& out, Arena& ar
   setHeader(out.header, 0, 0);
   out.component = cstr(in.component);
   out.step = in.step;
-  auto fill = [&](dds_sequence_slider_clock_TopicCount& seq, const std::vector<core::TopicCount>& v) {
-    auto* b = allocSeq(seq, v.size(), arena);
-    for (std::size_t i = 0; i < v.size(); ++i) { b[i].topic = cstr(v[i].topic); b[i].last_seq = v[i].last_seq; }
-  };
-  fill(out.written, in.written);
-  fill(out.taken, in.taken);
+  fillTopicCounts(out.written, in.written, arena);
+  fillTopicCounts(out.taken, in.taken, arena);
 }
 std::string fromIdl(const slider_clock_LockstepAck& in, core::LockstepAck& out) {
   if (!nameOk(in.component)) return "component: name too long";
@@ -118,12 +128,8 @@ std::string fromIdl(const slider_clock_LockstepAck& in, core::LockstepAck& out) 
   if (in.taken._length > slider_diag_MAX_ENTRIES) return tooLong("taken", in.taken._length, slider_diag_MAX_ENTRIES);
   out.component = str(in.component);
   out.step = in.step;
-  auto get = [](const dds_sequence_slider_clock_TopicCount& seq, std::vector<core::TopicCount>& v) {
-    v.resize(seq._length);
-    for (std::uint32_t i = 0; i < seq._length; ++i) v[i] = {str(seq._buffer[i].topic), seq._buffer[i].last_seq};
-  };
-  get(in.written, out.written);
-  get(in.taken, out.taken);
+  getTopicCounts(in.written, out.written);
+  getTopicCounts(in.taken, out.taken);
   return {};
 }
 

@@ -36,7 +36,7 @@ std::vector<float> floats(std::size_t n) {
 }
 
 TEST(MsgRoundTrip, ClockAndLockstep) {
-  core::ClockTick c{123456789, 42, core::ClockMode::kLockstep, 1.0};
+  core::ClockTick c{123456789, 42, core::ClockMode::kLockstep, 1.0, {{"map/update", 4}, {"odom", 90}}};
   EXPECT_EQ((roundTrip<core::ClockTick, slider_clock_ClockTick>(c)), c);
   core::LockstepAck a{"frontier", 9, {{"map/update", 4}, {"frontier/clusters", 7}}, {}};
   EXPECT_EQ((roundTrip<core::LockstepAck, slider_clock_LockstepAck>(a)), a);

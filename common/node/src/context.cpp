@@ -47,6 +47,9 @@ Context::Context(NodeOptions options)
       if (last_tick_ && t.step <= last_tick_->step && t.sim_time_ns >= last_tick_->sim_time_ns && t.step != 0) return;
       last_tick_ = t;
       ack_dirty_ = true;
+      // Before this tick's timers (the executor fires them after the readers).
+      const std::size_t n = t.mode == core::ClockMode::kLockstep ? held_.release(t.released) : held_.releaseAll();
+      if (n > 0) stats_.add("lockstep.released", n);
     });
   }
   if (options_.lockstep) {

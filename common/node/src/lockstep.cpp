@@ -1,6 +1,7 @@
 #include "slider/node/lockstep.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace slider::node {
 
@@ -44,6 +45,17 @@ bool LockstepCoordinator::allJoined() const {
   });
 }
 
+std::vector<core::TopicCount> LockstepCoordinator::released(const dds::TopicSeqs& own) const {
+  std::map<std::string, std::uint32_t> written = own.written;
+  for (const auto& p : participants_)
+    if (auto it = seen_.find(p); it != seen_.end())
+      for (const auto& w : it->second.ack.written) written[w.topic] = w.last_seq;
+  std::vector<core::TopicCount> out;
+  out.reserve(written.size());
+  for (const auto& [topic, seq] : written) out.push_back({topic, seq});
+  return out;
+}
+
 bool LockstepCoordinator::quiescent(std::uint64_t min_step, const dds::TopicSeqs& own, std::string* waiting_for) const {
   auto missing = [&](const std::string& what) {
     if (waiting_for) *waiting_for = what;
@@ -69,6 +81,60 @@ bool LockstepCoordinator::quiescent(std::uint64_t min_step, const dds::TopicSeqs
     for (const auto& t : seen_.at(p).ack.taken)
       if (!check(p, t.topic, t.last_seq)) return false;
   return true;
+}
+
+// ---- DeliveryQueue --------------------------------------------------------------------
+
+void DeliveryQueue::defer(const char* topic, std::size_t order, std::uint32_t seq, std::int64_t stamp_ns,
+                          std::function<void()> deliver) {
+  held_[topic].push_back({stamp_ns, order, seq, std::move(deliver)});
+}
+
+std::size_t DeliveryQueue::release(const std::vector<core::TopicCount>& released) {
+  std::vector<std::deque<Held>> due;
+  for (auto& [topic, q] : held_) {
+    auto r = std::find_if(released.begin(), released.end(), [&](const core::TopicCount& c) { return c.topic == topic; });
+    std::deque<Held> d;
+    while (!q.empty() && (r == released.end() || q.front().seq <= r->last_seq)) {
+      d.push_back(std::move(q.front()));
+      q.pop_front();
+    }
+    if (!d.empty()) due.push_back(std::move(d));
+  }
+  return run(due);
+}
+
+std::size_t DeliveryQueue::releaseAll() {
+  std::vector<std::deque<Held>> due;
+  for (auto& [topic, q] : held_)
+    if (!q.empty()) due.push_back(std::exchange(q, {}));
+  return run(due);
+}
+
+std::size_t DeliveryQueue::run(std::vector<std::deque<Held>>& due) {
+  // Merge the per-topic queues by (stamp, order) of their heads: each topic keeps its own
+  // order (a writer's stamps need not be monotonic), ties go to the earlier subscription.
+  std::size_t n = 0;
+  for (;;) {
+    std::deque<Held>* next = nullptr;
+    for (auto& q : due) {
+      if (q.empty()) continue;
+      if (next == nullptr || q.front().stamp_ns < next->front().stamp_ns ||
+          (q.front().stamp_ns == next->front().stamp_ns && q.front().order < next->front().order))
+        next = &q;
+    }
+    if (next == nullptr) return n;
+    Held h = std::move(next->front());
+    next->pop_front();
+    h.deliver();  // may defer() more samples: held_ is not touched here
+    ++n;
+  }
+}
+
+std::size_t DeliveryQueue::held() const {
+  std::size_t n = 0;
+  for (const auto& [topic, q] : held_) n += q.size();
+  return n;
 }
 
 }  // namespace slider::node

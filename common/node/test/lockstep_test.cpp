@@ -62,3 +62,66 @@ TEST(Lockstep, DroppedParticipantNoLongerBlocksAndRejoins) {
 
 }  // namespace
 }  // namespace slider::node
+
+namespace slider::node {
+namespace {
+
+TEST(DeliveryQueue, ReleasesUpToTheTicksSeqsInStampThenSubscriptionOrder) {
+  DeliveryQueue q;
+  std::vector<std::string> ran;
+  auto add = [&](const char* topic, std::size_t order, std::uint32_t seq, std::int64_t stamp) {
+    q.defer(topic, order, seq, stamp, [&ran, topic, seq] { ran.push_back(std::string(topic) + "#" + std::to_string(seq)); });
+  };
+  // Arrival order differs from the wanted order: frontier deltas before the map update.
+  add("frontier/clusters", 2, 7, 100);
+  add("map/update", 1, 4, 100);
+  add("odom", 0, 9, 80);
+  add("map/update", 1, 5, 120);  // written after the tick was decided: held
+  EXPECT_EQ(q.held(), 4u);
+  EXPECT_EQ(q.release({{"map/update", 4}, {"frontier/clusters", 7}, {"odom", 9}}), 3u);
+  EXPECT_EQ(ran, (std::vector<std::string>{"odom#9", "map/update#4", "frontier/clusters#7"}));
+  EXPECT_EQ(q.held(), 1u);
+  ran.clear();
+  EXPECT_EQ(q.release({{"map/update", 4}}), 0u);  // still beyond the watermark
+  EXPECT_EQ(q.release({{"map/update", 5}}), 1u);
+  EXPECT_EQ(ran, (std::vector<std::string>{"map/update#5"}));
+}
+
+TEST(DeliveryQueue, KeepsEachTopicsOwnOrderAndReleasesUnlistedTopics) {
+  DeliveryQueue q;
+  std::vector<int> ran;
+  // One writer whose stamps go backwards: its order is kept.
+  q.defer("viewpoint/clusters", 0, 1, 200, [&] { ran.push_back(1); });
+  q.defer("viewpoint/clusters", 0, 2, 150, [&] { ran.push_back(2); });
+  q.defer("planning/trajectory", 1, 3, 160, [&] { ran.push_back(3); });  // not in the tick: released
+  EXPECT_EQ(q.release({{"viewpoint/clusters", 2}}), 3u);
+  EXPECT_EQ(ran, (std::vector<int>{3, 1, 2}));
+}
+
+TEST(DeliveryQueue, ReleaseAllRunsEverythingAndCallbacksMayDeferMore) {
+  DeliveryQueue q;
+  int ran = 0;
+  q.defer("odom", 0, 1, 10, [&] {
+    ++ran;
+    q.defer("odom", 0, 2, 20, [&] { ++ran; });
+  });
+  EXPECT_EQ(q.releaseAll(), 1u);
+  EXPECT_EQ(ran, 1);
+  EXPECT_EQ(q.held(), 1u);
+  EXPECT_EQ(q.releaseAll(), 1u);
+  EXPECT_EQ(ran, 2);
+}
+
+TEST(Lockstep, ReleasedIsTheLastWrittenSeqPerTopic) {
+  LockstepCoordinator co({"sliding_map", "frontier"});
+  dds::TopicSeqs sim;
+  sim.written["lidar/points"] = 3;
+  sim.written["odom"] = 11;
+  co.onAck({"sliding_map", 2, {{"map/update", 2}}, {}});
+  co.onAck({"frontier", 2, {{"frontier/clusters", 6}}, {}});
+  const auto r = co.released(sim);
+  EXPECT_EQ(r, (std::vector<core::TopicCount>{{"frontier/clusters", 6}, {"lidar/points", 3}, {"map/update", 2}, {"odom", 11}}));
+}
+
+}  // namespace
+}  // namespace slider::node

@@ -17,6 +17,7 @@ class SimNode {
  public:
   explicit SimNode(node::Context& ctx) : ctx_(ctx) {
     if (!ctx.simClock()) throw std::invalid_argument("slider_sim needs --clock sim (it publishes and runs on sim/clock)");
+    ctx.setLockstepCoordinator();
     readConfig();
     cfg_.validate();
     {
@@ -229,6 +230,7 @@ class SimNode {
     tick.step = step_;
     tick.mode = mode_;
     tick.rate = rate_;
+    if (coordinator_) tick.released = coordinator_->released(ctx_.participant().topicSeqs());
     clock_w_->write(tick);
   }
 

@@ -3,6 +3,7 @@
 // copies every valid sample out of the loan (the loan is returned before it returns) and
 // drops invalid ones (NaN, over-long or inconsistent sequences), counting them.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,15 @@
 #include "slider/msg/convert.h"
 
 namespace slider::dds {
+
+// Lockstep delivery: a reader with a gate hands each valid sample of a tracked topic to the
+// gate (topic, header seq and stamp, and the deferred callback) instead of calling back at
+// once; the gate decides when the callback runs (slider/node/lockstep.h, DeliveryQueue).
+class DeliveryGate {
+ public:
+  virtual ~DeliveryGate() = default;
+  virtual void defer(const char* topic, std::size_t order, std::uint32_t seq, std::int64_t stamp_ns, std::function<void()> deliver) = 0;
+};
 
 class ReaderBase {
  public:
@@ -22,8 +32,16 @@ class ReaderBase {
   [[nodiscard]] std::uint64_t dropped() const { return dropped_; }
   [[nodiscard]] std::uint64_t received() const { return received_; }
   [[nodiscard]] const std::string& lastError() const { return last_error_; }
+  // Routes this reader's samples through `gate` (only for lockstep-tracked topics); `order`
+  // breaks ties between samples of equal stamp (the subscription order).
+  void setGate(DeliveryGate* gate, std::size_t order) {
+    gate_ = gate;
+    order_ = order;
+  }
 
  protected:
+  DeliveryGate* gate_ = nullptr;
+  std::size_t order_ = 0;
   std::uint64_t dropped_ = 0;
   std::uint64_t received_ = 0;
   std::string last_error_;
@@ -55,7 +73,12 @@ class Reader final : public ReaderBase {
       const dds_return_t n = dds_take(reader_.get(), samples, infos, kMax, kMax);
       if (n < 0) throw DdsError(std::string("dds_take on ") + Topic::kName, n);
       if (n == 0) break;
-      std::vector<Core> batch;
+      struct Item {
+        Core core;
+        std::uint32_t seq;
+        std::int64_t stamp_ns;
+      };
+      std::vector<Item> batch;
       batch.reserve(static_cast<std::size_t>(n));
       for (dds_return_t i = 0; i < n; ++i) {
         if (!infos[i].valid_data) continue;  // dispose/unregister notifications
@@ -69,11 +92,16 @@ class Reader final : public ReaderBase {
           last_error_ = std::string(Topic::kName) + ": " + err;
           continue;
         }
-        batch.push_back(std::move(out));
+        batch.push_back({std::move(out), idl->header.seq, idl->header.stamp_ns});
       }
       dds_return_loan(reader_.get(), samples, n);
       for (auto& s : batch) {
-        cb_(std::move(s));
+        if (this->gate_ != nullptr && Topic::kLockstepTracked) {
+          auto held = std::make_shared<Core>(std::move(s.core));
+          this->gate_->defer(Topic::kName, this->order_, s.seq, s.stamp_ns, [this, held] { cb_(std::move(*held)); });
+        } else {
+          cb_(std::move(s.core));
+        }
         ++handled;
       }
       if (n < static_cast<dds_return_t>(kMax)) break;

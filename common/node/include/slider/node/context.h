@@ -10,7 +10,8 @@
 // The Context owns the participant, the executor (one thread: every callback runs on it),
 // the mission clock (sim/clock with --clock sim, else the system clock), diag/stats
 // publishing at 1 Hz, mission/command handling (END/ABORT stop the process) and the
-// lockstep acks (--lockstep).
+// lockstep acks and delivery (--lockstep: callbacks of tracked topics run at the tick that
+// releases their samples, see lockstep.h).
 #include <functional>
 #include <memory>
 #include <optional>
@@ -24,6 +25,7 @@
 #include "slider/dds/writer.h"
 #include "slider/msg/topics.h"
 #include "slider/node/config.h"
+#include "slider/node/lockstep.h"
 #include "slider/node/log.h"
 #include "slider/node/stats.h"
 
@@ -75,10 +77,15 @@ class Context {
   template <class Topic>
   void subscribe(std::function<void(typename Topic::Core&&)> cb) {
     auto r = std::make_shared<dds::Reader<Topic>>(participant_, std::move(cb));
+    if (options_.lockstep && !coordinator_) r->setGate(&held_, readers_.size());  // see lockstep.h
     executor_.add(*r);
     readers_.push_back(r.get());
     owned_.push_back(std::move(r));
   }
+
+  // This process drives the lockstep (the simulator): its callbacks run as samples arrive.
+  // Call before subscribing.
+  void setLockstepCoordinator() { coordinator_ = true; }
 
   // Periodic callback on the mission clock.
   void every(double period_s, std::function<void(TimeNs now)> cb);
@@ -115,6 +122,8 @@ class Context {
   dds::Writer<msg::topics::DiagStats>* stats_writer_ = nullptr;
   dds::Writer<msg::topics::Lockstep>* ack_writer_ = nullptr;
   std::optional<core::ClockTick> last_tick_;
+  DeliveryQueue held_;
+  bool coordinator_ = false;  // --lockstep: samples taken but not yet released by a tick
   std::uint64_t acked_step_ = 0;
   bool ack_dirty_ = false;
   std::vector<std::function<void(const core::MissionCommand&)>> mission_cbs_;
