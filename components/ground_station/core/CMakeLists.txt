@@ -10,6 +10,7 @@ slider_add_core(NAME ground_station_core
     src/chart.cpp
     src/plots.cpp
     src/report_writer.cpp
+    src/supervisor_log.cpp
   DEPS opencv_core opencv_imgproc opencv_imgcodecs)
 
 slider_add_test(NAME ground_station_core_test LABEL unit
@@ -18,6 +19,7 @@ slider_add_test(NAME ground_station_core_test LABEL unit
     test/health_monitor_test.cpp
     test/mission_monitor_test.cpp
     test/report_writer_test.cpp
+    test/supervisor_log_test.cpp
     test/compare_runs_test.cpp
   DEPS ground_station_core nlohmann_json::nlohmann_json opencv_imgcodecs)
 

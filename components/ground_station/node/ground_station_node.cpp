@@ -23,6 +23,7 @@
 #include "slider/ground_station/mission_monitor.h"
 #include "slider/ground_station/report_writer.h"
 #include "slider/ground_station/status_line.h"
+#include "slider/ground_station/supervisor_log.h"
 #include "slider/node/context.h"
 
 namespace slider::ground_station {
@@ -66,6 +67,9 @@ class GroundStationNode {
     c.get("command_linger_s", command_linger_s_, {0.1, 30.0}, "s");
     c.get("status_period_s", status_period_s_, {0.0, 3600.0}, "s");
     c.get("write_report", write_report_);
+    // The supervisor's restarts.log files read into the report; default: the launch scripts'
+    // places under run_dir (logs/, logs/companion/, logs/ground_station/).
+    c.get("restart_logs", restart_logs_);
 
     auto m = c.section("mission");
     m.get("time_limit_s", mission_cfg_.time_limit_s, {0.0, 1e7}, "s");
@@ -263,6 +267,10 @@ class GroundStationNode {
     in.health = health_->components();
     in.health_events = health_->events();
     for (const auto& [id, f] : frontiers_) in.frontiers.push_back(f);
+    std::vector<std::filesystem::path> logs(restart_logs_.begin(), restart_logs_.end());
+    if (logs.empty()) logs = defaultRestartLogs(run_dir_);
+    in.supervisor = readRestartLogs(logs);
+    for (const auto& b : in.supervisor.bad_lines) std::cerr << "[report] restarts.log: " << b << std::endl;
     try {
       const ReportFiles files = ReportWriter{report_cfg_}.write(in);
       std::cout << "[report] (" << why << ") " << files.markdown.string() << ", " << files.plots.size() << " plots"
@@ -283,6 +291,7 @@ class GroundStationNode {
   double command_linger_s_ = 1.5;
   double status_period_s_ = 1.0;
   bool write_report_ = true;
+  std::vector<std::string> restart_logs_;
   std::string run_id_;
   std::string config_json_;
   MissionConfig mission_cfg_;

@@ -317,6 +317,32 @@ std::string ReportWriter::toJson(const ReportInput& in, const std::vector<std::s
     j.endObject();
   }
   j.endArray();
+  // The supervisor's count (launch_scripts/lib.sh restarts.log); null when no log was found.
+  const SupervisorLog& sv = in.supervisor;
+  j.key("supervisor").beginObject();
+  j.key("logs").beginArray();
+  for (const auto& l : sv.logs_read) j.value(l);
+  j.endArray();
+  j.key("total_restarts");
+  if (sv.logs_read.empty()) j.null();
+  else j.value(static_cast<std::uint64_t>(sv.restarts.size()));
+  j.key("per_component").beginObject();
+  for (const auto& [name, n] : sv.perComponent()) j.field(name, n);
+  j.endObject();
+  j.key("restarts").beginArray();
+  for (const auto& r : sv.restarts) {
+    j.beginObject();
+    j.field("unix_time_s", r.unix_time_s);
+    j.field("component", r.component);
+    j.field("exit_code", r.exit_code);
+    j.field("log", r.log);
+    j.endObject();
+  }
+  j.endArray();
+  j.key("bad_lines").beginArray();
+  for (const auto& b : sv.bad_lines) j.value(b);
+  j.endArray();
+  j.endObject();
   j.endObject();
 
   const MetricsInputStats& s = m.input;
@@ -447,6 +473,23 @@ std::string ReportWriter::toMarkdown(const ReportInput& in, const std::vector<st
   }
   if (in.health.empty()) o << "| - | - | - | - | - | - | - | - | - |\n";
   o << "\nRestarts in total: " << restarts << ".\n";
+  if (in.supervisor.logs_read.empty()) {
+    o << "Supervisor restarts (restarts.log): unknown (no log found).\n";
+  } else {
+    o << "Supervisor restarts (restarts.log): " << in.supervisor.restarts.size();
+    const auto per = in.supervisor.perComponent();
+    if (!per.empty()) {
+      o << " (";
+      bool first = true;
+      for (const auto& [name, n] : per) {
+        o << (first ? "" : ", ") << cell(name) << " " << n;
+        first = false;
+      }
+      o << ")";
+    }
+    o << ".\n";
+  }
+  for (const auto& b : in.supervisor.bad_lines) o << "- restarts.log skipped: " << cell(b) << "\n";
   if (!in.health_events.empty() && cfg_.max_health_events_md > 0) {
     o << "\n| Time (s) | Component | Event | Detail |\n|---|---|---|---|\n";
     std::size_t n = 0;

@@ -12,6 +12,7 @@
 #include "slider/core/frontier.h"
 #include "slider/ground_station/health_monitor.h"
 #include "slider/ground_station/metrics.h"
+#include "slider/ground_station/supervisor_log.h"
 
 namespace slider::ground_station {
 
@@ -37,6 +38,8 @@ struct ReportInput {
   std::vector<ComponentHealth> health;
   std::vector<HealthEvent> health_events;
   std::vector<core::FrontierCluster> frontiers;   // final frontier clusters (for the top view)
+  // The launch scripts' restarts.log files (readRestartLogs); no file read = count unknown.
+  SupervisorLog supervisor;
 };
 
 struct ReportFiles {
