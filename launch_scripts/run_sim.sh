@@ -5,7 +5,12 @@
 #   launch_scripts/run_sim.sh [--world forest|garage|campus|file:PATH] [--seed N]
 #       [--mode lockstep|realtime|scaled:RATE] [--variant NAME] [--out DIR] [--run-id ID]
 #       [--domain N] [--time-limit S] [--no-perception] [--no-camera] [--dds PROFILE]
-#       [--set component.key=value ...]
+#       [--set component.key=value ...] [--record DIR]
+#
+# --record DIR also runs slider_record (a lockstep participant: the simulator waits for it),
+# which writes DIR/scans.slscan, DIR/clusters.fcrec and DIR/map_odom.slmo for the component
+# benchmarks (scripts/record_flights.sh). The binary: $SLIDER_RECORD_BIN, else
+# $SLIDER_BIN_DIR/slider_record.
 #
 # Output: runs/<run-id>/ (report.json, report.md, plots, logs/). Exit code: the ground
 # station's (0 = mission completed and report written).
@@ -13,7 +18,7 @@ set -uo pipefail
 source "$(dirname "$0")/lib.sh"
 
 world=forest seed=1 mode=lockstep variant=slider out="$SLIDER_ROOT/runs" run_id="" domain="" time_limit=1800
-perception=1 camera=1 profile=loopback sets=()
+perception=1 camera=1 profile=loopback sets=() record_dir=
 while [ $# -gt 0 ]; do
   case "$1" in
     --world) world=$2; shift 2 ;;
@@ -28,7 +33,8 @@ while [ $# -gt 0 ]; do
     --no-camera) camera=0; perception=0; shift ;;
     --dds) profile=$2; shift 2 ;;
     --set) sets+=("$2"); shift 2 ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    --record) record_dir=$2; shift 2 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done
@@ -47,7 +53,14 @@ case "$mode" in
   scaled:*) mode_sets=("sim.clock.mode=scaled" "sim.clock.rate=${mode#scaled:}") ;;
   *) die "--mode: expected lockstep, realtime or scaled:RATE" ;;
 esac
-participants=$(IFS=,; echo "${onboard[*]}")
+lockstep_members=("${onboard[@]}")
+if [ -n "$record_dir" ]; then
+  record_bin=${SLIDER_RECORD_BIN:-$SLIDER_BIN_DIR/slider_record}
+  [ -x "$record_bin" ] || die "--record: no slider_record at $record_bin (build it, or set SLIDER_RECORD_BIN)"
+  mkdir -p "$record_dir" || die "--record: cannot create $record_dir"
+  lockstep_members+=(record)
+fi
+participants=$(IFS=,; echo "${lockstep_members[*]}")
 
 [ -n "$run_id" ] || run_id="$(date +%Y%m%d-%H%M%S)-$world-$variant-s$seed"
 run_id=${run_id//[:\/]/_}
@@ -80,6 +93,9 @@ launch ground_station --set "ground_station.run_dir=$run_dir" --set "ground_stat
   --set "ground_station.git_commit=$commit" \
   --set "ground_station.mission.time_limit_s=$time_limit" --set "ground_station.scene=$world"
 for c in "${onboard[@]}"; do launch "$c"; done
+if [ -n "$record_dir" ]; then
+  supervise record "$logdir" "$record_bin" "${clock_args[@]}" --out "$record_dir" --scene "${world//[^A-Za-z0-9_.-]/_}"
+fi
 sim_sets=()
 for s in "${world_sets[@]}" "${mode_sets[@]}"; do sim_sets+=(--set "$s"); done
 sim_sets+=(--set "sim.world.seed=$seed" --set "sim.targets.seed=$((seed + 6))" --set "sim.lockstep.participants=[$participants]")

@@ -1,7 +1,11 @@
 # Frontier-detection benchmark: F_local vs F_global per scan on a synthetic cluttered flight
-# (or a recorded scan log), figures to JSON.
-slider_add_bench(NAME frontier_bench SOURCES frontier_bench.cpp
-  DEPS frontier_core nlohmann_json::nlohmann_json)
-if(TARGET frontier_bench)
-  target_include_directories(frontier_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/test)
+# or a recorded simulator flight (slider_record: scan log + map/odom log), figures to JSON.
+# sliding_map_core (when built) gives the point-store and grid memory of a replay.
+if(TARGET sliding_map_core)
+  slider_add_bench(NAME frontier_bench SOURCES frontier_bench.cpp
+    DEPS frontier_core sliding_map_core slider::map nlohmann_json::nlohmann_json)
+  if(TARGET frontier_bench)
+    target_include_directories(frontier_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/test
+      ${CMAKE_SOURCE_DIR}/components/topology/bench)
+  endif()
 endif()

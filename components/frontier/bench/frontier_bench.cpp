@@ -2,13 +2,20 @@
 // inference, window-pruned M_obs) and F_global (global M_obs, no history) on the same scans
 // in the same run, plus memory per structure.
 //
-//   frontier_bench [--out DIR] [--scans N] [--record FILE] [--replay FILE] [--seed S]
+//   frontier_bench [--out DIR] [--scans N] [--record FILE] [--replay FILE|DIR] [--map FILE]
+//                  [--world NAME] [--seed S]
 //
 // Default input: a synthetic forest-like flight (trees, boxes, walls, floor, ceiling; 60 x 40 x 4 m),
 // MID360-like scans of ~20k points at 10 Hz, 2 m/s lawnmower path. --record writes those
-// scans to a scan log; --replay reads a recorded scan log (e.g. a simulator flight) instead.
-// The occupancy grid the detectors raycast on is built from the scans themselves (as the
-// sliding map would), with a 30 x 30 x 8 m window that follows the robot in 1 m steps.
+// scans to a scan log; --replay reads a recorded scan log (e.g. a simulator flight recorded by
+// slider_record: DIR means DIR/scans.slscan + DIR/map_odom.slmo) instead.
+// Grid the detectors raycast on: with a map/odom log (--map, or DIR/map_odom.slmo) it is a
+// GridReplica fed with the recorded map/update samples (exactly the grid the frontier node
+// held: a scan is processed once the updates up to its stamp are applied) and the recorded
+// odometry is offered to the pose history between scans (as the node does); without one it is
+// built from the scans themselves with a 30 x 30 x 8 m window that follows the robot in 1 m
+// steps. On a replay the scans also go (untimed) through a sliding_map core with the recorded
+// window, for the memory of the point store and of the grid (paper Table IV columns).
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -18,12 +25,17 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <string>
+#include <variant>
 #include <vector>
 
+#include "map_odom_log.h"
 #include "slider/frontier/frontier_detector.h"
 #include "slider/frontier/scan_log.h"
+#include "slider/map/grid_replica.h"
+#include "slider/sliding_map/sliding_map.h"
 #include "synthetic_world.h"
 
 namespace sf = slider::frontier;
@@ -34,8 +46,8 @@ namespace {
 
 struct Args {
   std::string out = "bench_results";
-  int scans = 300;
-  std::string record, replay;
+  int scans = 0;  // 0: 300 synthetic scans / every scan of a replay
+  std::string record, replay, map, world;
   std::uint32_t seed = 7;
 };
 
@@ -51,15 +63,24 @@ Args parse(int argc, char** argv) {
     else if (k == "--scans") a.scans = std::stoi(val());
     else if (k == "--record") a.record = val();
     else if (k == "--replay") a.replay = val();
+    else if (k == "--map") a.map = val();
+    else if (k == "--world") a.world = val();
     else if (k == "--seed") a.seed = static_cast<std::uint32_t>(std::stoul(val()));
     else if (k == "--help" || k == "-h") {
-      std::cout << "frontier_bench [--out DIR] [--scans N] [--record FILE] [--replay FILE] [--seed S]\n";
+      std::cout << "frontier_bench [--out DIR] [--scans N] [--record FILE] [--replay FILE|DIR] [--map FILE] [--world NAME] [--seed S]\n";
       std::exit(0);
     } else {
       throw std::invalid_argument("unknown argument " + k);
     }
   }
-  if (a.scans <= 0) throw std::invalid_argument("--scans must be > 0");
+  if (a.scans < 0) throw std::invalid_argument("--scans must be >= 0");
+  if (!a.replay.empty() && std::filesystem::is_directory(a.replay)) {
+    const std::filesystem::path d(a.replay);
+    if (a.map.empty() && std::filesystem::exists(d / "map_odom.slmo")) a.map = (d / "map_odom.slmo").string();
+    if (a.world.empty()) a.world = std::filesystem::absolute(d).lexically_normal().filename().string();
+    a.replay = (d / "scans.slscan").string();
+  }
+  if (!a.map.empty() && a.replay.empty()) throw std::invalid_argument("--map needs --replay");
   return a;
 }
 
@@ -110,7 +131,8 @@ std::vector<sf::ScanRecord> syntheticFlight(const Args& args, sc::Aabb& bounds) 
   double s = 0;
   std::size_t seg = 0;
   Vec3 p = wps[0];
-  for (int k = 0; k < args.scans; ++k) {
+  const int n_scans = args.scans > 0 ? args.scans : 300;
+  for (int k = 0; k < n_scans; ++k) {
     const Vec3 dir = (wps[seg + 1] - wps[seg]).normalized();
     const double yaw = std::atan2(dir.y(), dir.x()) + 0.3 * std::sin(0.05 * k);
     sf::ScanRecord rec;
@@ -187,6 +209,49 @@ struct Run {
   std::size_t deltas = 0, nonfinite = 0;
 };
 
+// The recorded map/update + odometry stream, consumed up to a stamp.
+class MapOdomFeed {
+ public:
+  explicit MapOdomFeed(const std::string& path) : reader_(path), path_(path) { advance(); }
+  // Applies every map update and offers every odometry pose with stamp <= t.
+  void feedUntil(sc::TimeNs t, slider::map::GridReplica& grid, const std::vector<sf::FrontierDetector*>& dets) {
+    while (have_ && stampOf(next_) <= t) {
+      if (const auto* u = std::get_if<sc::MapUpdate>(&next_)) {
+        const auto r = grid.applyUpdate(*u);
+        if (!r.ok()) {
+          ++bad_updates_;
+          if (first_error_.empty()) first_error_ = std::string(slider::map::toString(r.status)) + ": " + r.reason;
+        }
+        if (!first_) first_ = *u;
+        ++updates_;
+      } else {
+        const auto& o = std::get<sc::Odometry>(next_);
+        for (auto* d : dets) d->addHistoryPose(o.pose_w);
+        ++odoms_;
+      }
+      advance();
+    }
+  }
+  [[nodiscard]] const std::optional<sc::MapUpdate>& firstUpdate() const { return first_; }
+  [[nodiscard]] std::size_t updates() const { return updates_; }
+  [[nodiscard]] std::size_t odoms() const { return odoms_; }
+  [[nodiscard]] std::size_t badUpdates() const { return bad_updates_; }
+  [[nodiscard]] const std::string& firstError() const { return first_error_; }
+
+ private:
+  static sc::TimeNs stampOf(const slider::bench::MapOdomLogReader::Record& r) {
+    return std::visit([](const auto& x) { return x.stamp_ns; }, r);
+  }
+  void advance() { have_ = reader_.next(next_); }
+  slider::bench::MapOdomLogReader reader_;
+  std::string path_;
+  slider::bench::MapOdomLogReader::Record next_;
+  bool have_ = false;
+  std::optional<sc::MapUpdate> first_;
+  std::size_t updates_ = 0, odoms_ = 0, bad_updates_ = 0;
+  std::string first_error_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -198,7 +263,7 @@ int main(int argc, char** argv) {
     if (!args.replay.empty()) {
       sf::ScanLogReader reader(args.replay);
       sf::ScanRecord rec;
-      while (static_cast<int>(scans.size()) < args.scans && reader.next(rec)) {
+      while ((args.scans == 0 || static_cast<int>(scans.size()) < args.scans) && reader.next(rec)) {
         for (std::size_t i = 0; i < rec.scan.size(); ++i) {
           const Vec3 p = rec.scan.point(i).cast<double>();
           if (p.allFinite()) bounds.extend(p);
@@ -206,7 +271,7 @@ int main(int argc, char** argv) {
         bounds.extend(rec.body_pose_w.position);
         scans.push_back(rec);
       }
-      if (scans.empty()) throw std::runtime_error("replay file holds no scans");
+      if (scans.empty()) throw std::runtime_error("replay file " + args.replay + " holds no scans");
       bounds.min.array() -= 1.0;
       bounds.max.array() += 1.0;
       source = args.replay;
@@ -219,21 +284,58 @@ int main(int argc, char** argv) {
       w.close();
     }
 
-    // The grid the detectors query: built from the scans as they arrive.
-    sf::testing::SyntheticWorld grid(bounds);
-    const Vec3 window_size(30, 30, 8);
+    // The grid the detectors query: the recorded replica, or built from the scans as they arrive.
+    std::optional<MapOdomFeed> feed;
+    slider::map::GridReplica replica;
+    std::optional<sf::testing::SyntheticWorld> synth;
+    if (!args.map.empty()) feed.emplace(args.map);
+    else synth.emplace(bounds);
+    Vec3 window_size(30, 30, 8);
     Run local(sf::FrontierMode::kLocalHistory, false), global(sf::FrontierMode::kGlobalMap, false);
     Run local_grow(sf::FrontierMode::kLocalHistory, true);  // option grow_clusters_in_place
-    std::size_t total_points = 0;
+    const std::vector<sf::FrontierDetector*> dets = {&local.det, &global.det, &local_grow.det};
+    // Memory of the sliding_map structures on a replay (untimed): a sliding_map core fed the
+    // same scans with the recorded window.
+    std::optional<slider::sliding_map::SlidingMap> smap;
+    slider::sliding_map::SlidingMapMemory smap_peak;
+    slider::map::GridMemory replica_peak;
+    std::size_t total_points = 0, scans_without_map = 0;
     for (std::size_t k = 0; k < scans.size(); ++k) {
       const auto& rec = scans[k];
       total_points += rec.scan.size();
-      for (std::size_t i = 0; i < rec.scan.size(); ++i) {
-        const Vec3 p = rec.scan.point(i).cast<double>();
-        if (p.allFinite()) grid.markOccupied(p);
+      if (feed) {
+        feed->feedUntil(rec.scan.stamp_ns, replica, dets);
+        if (!replica.hasMap()) ++scans_without_map;
+        if (!smap && feed->firstUpdate()) {
+          const auto& u = *feed->firstUpdate();
+          slider::sliding_map::SlidingMapConfig mc;
+          mc.resolution_m = u.resolution_m;
+          mc.window_size_m = u.window_size_i.cast<double>() * u.resolution_m;
+          mc.inflation_radius_m = u.inflation_radius_m;
+          window_size = mc.window_size_m;
+          smap.emplace(mc);
+        }
+      } else {
+        for (std::size_t i = 0; i < rec.scan.size(); ++i) {
+          const Vec3 p = rec.scan.point(i).cast<double>();
+          if (p.allFinite()) synth->markOccupied(p);
+        }
+        const Vec3 c = rec.body_pose_w.position.array().round().matrix();  // window moves in 1 m steps
+        synth->centerWindow(c, window_size);
       }
-      const Vec3 c = rec.body_pose_w.position.array().round().matrix();  // window moves in 1 m steps
-      grid.centerWindow(c, window_size);
+      if (smap) {
+        (void)smap->insertScan(rec.scan);
+        (void)smap->takeUpdate(rec.scan.stamp_ns, false);
+        const auto m = smap->memoryBytes();
+        smap_peak.occupancy_bytes = std::max(smap_peak.occupancy_bytes, m.occupancy_bytes);
+        smap_peak.inflation_bytes = std::max(smap_peak.inflation_bytes, m.inflation_bytes);
+        smap_peak.counters_bytes = std::max(smap_peak.counters_bytes, m.counters_bytes);
+        smap_peak.changes_bytes = std::max(smap_peak.changes_bytes, m.changes_bytes);
+        if (m.point_store.total() > smap_peak.point_store.total()) smap_peak.point_store = m.point_store;
+        const auto g = replica.memoryBytes();
+        if (g.total() > replica_peak.total()) replica_peak = g;
+      }
+      const sc::OccupancyQuery& grid = feed ? static_cast<const sc::OccupancyQuery&>(replica) : *synth;
       for (Run* run : {&local, &global, &local_grow}) {
         const double c0 = threadCpuMs();
         const auto t0 = std::chrono::steady_clock::now();
@@ -259,17 +361,38 @@ int main(int argc, char** argv) {
         run->peak.hist_orientation_bytes = std::max(run->peak.hist_orientation_bytes, m.hist_orientation_bytes);
         run->peak.cluster_queue_bytes = std::max(run->peak.cluster_queue_bytes, m.cluster_queue_bytes);
       }
-      (void)k;
     }
 
     const double n = static_cast<double>(scans.size());
     nlohmann::json j;
     j["benchmark"] = "frontier_detection";
     j["source"] = source;
+    if (!args.world.empty()) j["world"] = args.world;
     j["scans"] = scans.size();
+    j["flight_s"] = sc::toSec(scans.back().scan.stamp_ns - scans.front().scan.stamp_ns);
     j["mean_points_per_scan"] = static_cast<double>(total_points) / n;
     j["window_m"] = {window_size.x(), window_size.y(), window_size.z()};
-    j["paper_forest_ms"] = {{"F_local", 4.80}, {"F_global", 7.29}};
+    j["grid"] = feed ? "recorded map/update replica (" + args.map + ")" : "built from the scans (1 m window steps)";
+    if (feed) {
+      j["map_updates_applied"] = feed->updates();
+      j["map_updates_rejected"] = feed->badUpdates();
+      if (!feed->firstError().empty()) j["map_first_rejection"] = feed->firstError();
+      j["odometry_offered"] = feed->odoms();
+      j["scans_before_first_keyframe"] = scans_without_map;
+    }
+    j["paper_ms"] = {{"forest", {{"F_local", 4.80}, {"F_global", 7.29}, {"env_MB", 1.40}}},
+                     {"garage", {{"F_local", 5.86}, {"F_global", 16.17}, {"env_MB", 2.92}}},
+                     {"campus", {{"F_local", 5.29}, {"F_global", 9.86}, {"env_MB", 3.42}}}};
+    if (smap) {
+      j["sliding_map_memory_peak"] = {{"grid_bytes", smap_peak.gridTotal()},
+                                      {"occupancy_bytes", smap_peak.occupancy_bytes},
+                                      {"inflation_bytes", smap_peak.inflation_bytes},
+                                      {"counters_bytes", smap_peak.counters_bytes},
+                                      {"point_store_bytes", smap_peak.point_store.total()},
+                                      {"point_store_points_bytes", smap_peak.point_store.points_bytes},
+                                      {"point_store_index_bytes", smap_peak.point_store.index_bytes}};
+      j["replica_grid_memory_peak_bytes"] = replica_peak.total();
+    }
     for (Run* run : {&local, &global, &local_grow}) {
       nlohmann::json r;
       r["per_scan_wall"] = toJson(summarize(run->ms));
