@@ -31,7 +31,7 @@
 #include <variant>
 #include <vector>
 
-#include "map_odom_log.h"
+#include "flight_replay.h"
 #include "slider/frontier/frontier_detector.h"
 #include "slider/frontier/scan_log.h"
 #include "slider/map/grid_replica.h"
@@ -209,49 +209,6 @@ struct Run {
   std::size_t deltas = 0, nonfinite = 0;
 };
 
-// The recorded map/update + odometry stream, consumed up to a stamp.
-class MapOdomFeed {
- public:
-  explicit MapOdomFeed(const std::string& path) : reader_(path), path_(path) { advance(); }
-  // Applies every map update and offers every odometry pose with stamp <= t.
-  void feedUntil(sc::TimeNs t, slider::map::GridReplica& grid, const std::vector<sf::FrontierDetector*>& dets) {
-    while (have_ && stampOf(next_) <= t) {
-      if (const auto* u = std::get_if<sc::MapUpdate>(&next_)) {
-        const auto r = grid.applyUpdate(*u);
-        if (!r.ok()) {
-          ++bad_updates_;
-          if (first_error_.empty()) first_error_ = std::string(slider::map::toString(r.status)) + ": " + r.reason;
-        }
-        if (!first_) first_ = *u;
-        ++updates_;
-      } else {
-        const auto& o = std::get<sc::Odometry>(next_);
-        for (auto* d : dets) d->addHistoryPose(o.pose_w);
-        ++odoms_;
-      }
-      advance();
-    }
-  }
-  [[nodiscard]] const std::optional<sc::MapUpdate>& firstUpdate() const { return first_; }
-  [[nodiscard]] std::size_t updates() const { return updates_; }
-  [[nodiscard]] std::size_t odoms() const { return odoms_; }
-  [[nodiscard]] std::size_t badUpdates() const { return bad_updates_; }
-  [[nodiscard]] const std::string& firstError() const { return first_error_; }
-
- private:
-  static sc::TimeNs stampOf(const slider::bench::MapOdomLogReader::Record& r) {
-    return std::visit([](const auto& x) { return x.stamp_ns; }, r);
-  }
-  void advance() { have_ = reader_.next(next_); }
-  slider::bench::MapOdomLogReader reader_;
-  std::string path_;
-  slider::bench::MapOdomLogReader::Record next_;
-  bool have_ = false;
-  std::optional<sc::MapUpdate> first_;
-  std::size_t updates_ = 0, odoms_ = 0, bad_updates_ = 0;
-  std::string first_error_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -285,7 +242,7 @@ int main(int argc, char** argv) {
     }
 
     // The grid the detectors query: the recorded replica, or built from the scans as they arrive.
-    std::optional<MapOdomFeed> feed;
+    std::optional<slider::bench::MapOdomFeed> feed;
     slider::map::GridReplica replica;
     std::optional<sf::testing::SyntheticWorld> synth;
     if (!args.map.empty()) feed.emplace(args.map);
@@ -304,7 +261,9 @@ int main(int argc, char** argv) {
       const auto& rec = scans[k];
       total_points += rec.scan.size();
       if (feed) {
-        feed->feedUntil(rec.scan.stamp_ns, replica, dets);
+        (void)feed->feedUntil(rec.scan.stamp_ns, replica, [&](const sc::Odometry& o) {
+          for (auto* d : dets) d->addHistoryPose(o.pose_w);
+        });
         if (!replica.hasMap()) ++scans_without_map;
         if (!smap && feed->firstUpdate()) {
           const auto& u = *feed->firstUpdate();
@@ -375,7 +334,7 @@ int main(int argc, char** argv) {
     j["grid"] = feed ? "recorded map/update replica (" + args.map + ")" : "built from the scans (1 m window steps)";
     if (feed) {
       j["map_updates_applied"] = feed->updates();
-      j["map_updates_rejected"] = feed->badUpdates();
+      j["map_updates_rejected"] = feed->rejected();
       if (!feed->firstError().empty()) j["map_first_rejection"] = feed->firstError();
       j["odometry_offered"] = feed->odoms();
       j["scans_before_first_keyframe"] = scans_without_map;

@@ -1,9 +1,18 @@
 // Benchmark of candidate generation (Can. = viewpoint generation + clustering) for IVC vs
 // full re-clustering in the same run, and of topology maintenance (Topo.), per update, on
-// synthetic growing scenes (small / medium / large) or on a replayed recording.
+// synthetic growing scenes (small / medium / large), on a replayed recording, or on a
+// recorded simulator flight.
 //
-//   vptopo_bench [--out DIR] [--scenes small,medium,large] [--record DIR] [--replay FILE]
+//   vptopo_bench [--out DIR] [--scenes small,medium,large] [--record DIR] [--replay FILE|DIR]
 //                [--max-steps N] [--k-rate-sweep]
+//
+// --replay DIR: a flight recorded by slider_record (scripts/record_flights.sh): the frontier
+// cluster deltas the stack's frontier node published (DIR/clusters.fcrec) are applied in order,
+// each on the grid replica rebuilt from the recorded map/update samples up to the delta's
+// stamp (DIR/map_odom.slmo), with the recorded robot position. Per delta: Can. for IVC and for
+// re-clustering (two cores, same input), then Topo. with the IVC cluster set and the box of
+// new obstacles since the previous update (a keyframe: every edge in the window re-checked),
+// as the topology node does. Scenario override applied: campus viewpoint.template.max_height_m 25.
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -20,6 +29,7 @@
 #include "slider/topology/topology_core.h"
 #include "slider/viewpoint/delta_recording.h"
 #include "slider/viewpoint/viewpoint_core.h"
+#include "flight_replay.h"
 #include "synthetic_scene.h"
 
 namespace {
@@ -193,6 +203,129 @@ nlohmann::json run(slider::bench::SyntheticScene& scene, std::vector<slider::vie
   return j;
 }
 
+
+// A recorded flight (see the header comment).
+nlohmann::json runFlight(const slider::bench::FlightFiles& files, std::size_t max_steps,
+                         const slider::topology::TopologyConfig& topo_cfg) {
+  using namespace slider;
+  const viewpoint::DeltaRecording rec = viewpoint::loadRecording(files.clusters);
+  if (rec.steps.empty()) throw std::runtime_error(files.clusters + ": no steps");
+  bench::MapOdomFeed feed(files.map_odom);
+  map::GridReplica grid;
+  viewpoint::ViewpointConfig ivc_cfg;
+  if (files.world == "campus") ivc_cfg.max_height_m = 25.0;  // config/scenarios/campus.yaml
+  viewpoint::ViewpointConfig re_cfg = ivc_cfg;
+  re_cfg.mode = viewpoint::ClusteringMode::kRecluster;
+  viewpoint::ViewpointCore ivc(ivc_cfg), re(re_cfg);
+  topology::TopologyCore topo(topo_cfg);
+  std::vector<double> t_ivc, t_re, t_topo, t_ivc_late, t_re_late, w_ivc, w_re, w_topo;
+  std::size_t fc_added = 0, fc_removed = 0, fc_changed = 0, vps = 0, unreachable = 0, max_live = 0, max_vcs = 0;
+  std::size_t astar = 0, expansions = 0, straight = 0, checked = 0, pruned = 0, repaired = 0, keyframes = 0, no_map = 0;
+  std::size_t vp_total = 0, vp_in_obstacle = 0;
+  double inflation_m = 0.0;
+  const std::size_t total = std::min(rec.steps.size(), max_steps);
+  core::Aabb changed;
+  bool full_recheck = false;
+  for (std::size_t k = 0; k < total; ++k) {
+    const auto& step = rec.steps[k];
+    const auto fed = feed.feedUntil(step.delta.stamp_ns, grid);
+    if (feed.firstUpdate()) inflation_m = feed.firstUpdate()->inflation_radius_m;
+    full_recheck = full_recheck || fed.keyframe;
+    keyframes += fed.keyframe ? 1 : 0;
+    if (!fed.added_w.empty()) changed.extend(fed.added_w);
+    if (!grid.hasMap()) ++no_map;
+    const Vec3 robot = step.robot_w;
+    Stamp t0;
+    const auto si = ivc.update(step.delta, robot, grid);
+    Stamp t1;
+    t_ivc.push_back(ms(t0, t1));
+    w_ivc.push_back(wallMs(t0, t1));
+    fc_added += si.clusters_added;
+    fc_removed += si.clusters_removed;
+    fc_changed += si.clusters_changed;
+    vps += si.viewpoints_generated;
+    unreachable = si.unreachable_clusters;
+    max_live = std::max(max_live, si.live_clusters);
+    max_vcs = std::max(max_vcs, si.total_vcs);
+    t0 = Stamp{};
+    (void)re.update(step.delta, robot, grid);
+    t1 = Stamp{};
+    t_re.push_back(ms(t0, t1));
+    w_re.push_back(wallMs(t0, t1));
+    if (k >= total * 3 / 4) {
+      t_ivc_late.push_back(t_ivc.back());
+      t_re_late.push_back(t_re.back());
+    }
+    const core::ViewpointClusterSet set = ivc.clusterSet(step.delta.stamp_ns);
+    for (const auto& c : set.clusters)
+      for (const auto& v : c.viewpoints) {
+        ++vp_total;
+        vp_in_obstacle += grid.isInflated(v.position_w) ? 1 : 0;
+      }
+    topology::TopologyInput in;
+    in.robot_w = robot;
+    in.clusters = &set;
+    if (!full_recheck) {
+      core::Aabb box = changed;
+      if (!box.empty()) {
+        box.min -= Vec3::Constant(inflation_m);
+        box.max += Vec3::Constant(inflation_m);
+      }
+      in.map_changed_w = box;  // empty: no new obstacle, no edge re-check
+    }
+    t0 = Stamp{};
+    const auto ts = topo.update(in, grid);
+    t1 = Stamp{};
+    t_topo.push_back(ms(t0, t1));
+    w_topo.push_back(wallMs(t0, t1));
+    changed = core::Aabb{};
+    full_recheck = false;
+    astar += ts.astar_searches;
+    expansions += ts.astar_expansions;
+    straight += ts.straight_tests;
+    checked += ts.edges_checked;
+    pruned += ts.edges_pruned;
+    repaired += ts.edges_repaired;
+  }
+  nlohmann::json j;
+  j["source"] = files.dir;
+  j["steps"] = total;
+  j["flight_s"] = core::toSec(rec.steps[total - 1].delta.stamp_ns - rec.steps.front().delta.stamp_ns);
+  j["map_updates_applied"] = feed.updates();
+  j["map_updates_rejected"] = feed.rejected();
+  if (!feed.firstError().empty()) j["map_first_rejection"] = feed.firstError();
+  j["steps_before_first_keyframe"] = no_map;
+  j["keyframes_full_recheck"] = keyframes;
+  j["frontier_clusters_added"] = fc_added;
+  j["frontier_clusters_removed"] = fc_removed;
+  j["frontier_clusters_changed"] = fc_changed;
+  j["live_clusters_max"] = max_live;
+  j["viewpoint_clusters_max"] = max_vcs;
+  j["viewpoints_generated_ivc"] = vps;
+  j["unreachable_clusters_end"] = unreachable;
+  j["published_viewpoints_checked"] = vp_total;
+  j["published_viewpoints_in_inflated_cells"] = vp_in_obstacle;
+  j["can_ivc"] = summary(t_ivc);
+  j["can_ivc_last_quarter"] = summary(t_ivc_late);
+  j["can_recluster"] = summary(t_re);
+  j["can_recluster_last_quarter"] = summary(t_re_late);
+  j["ivc_speedup_mean"] = j["can_recluster"]["mean_ms"].get<double>() / std::max(1e-9, j["can_ivc"]["mean_ms"].get<double>());
+  j["ivc_speedup_last_quarter"] = j["can_recluster_last_quarter"]["mean_ms"].get<double>() /
+                                   std::max(1e-9, j["can_ivc_last_quarter"]["mean_ms"].get<double>());
+  j["topo"] = summary(t_topo);
+  j["wall_clock"] = {{"can_ivc", summary(w_ivc)}, {"can_recluster", summary(w_re)}, {"topo", summary(w_topo)}};
+  j["topo_astar_searches"] = astar;
+  j["topo_astar_expansions"] = expansions;
+  j["topo_straight_tests"] = straight;
+  j["topo_edges_checked"] = checked;
+  j["topo_edges_pruned"] = pruned;
+  j["topo_edges_repaired"] = repaired;
+  j["topo_nodes_end"] = topo.nodeCount();
+  j["topo_edges_end"] = topo.edgeCount();
+  j["topo_components_end"] = topo.connectedComponents();
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -219,7 +352,7 @@ int main(int argc, char** argv) {
       std::stringstream ss(next());
       for (std::string s; std::getline(ss, s, ',');) scenes.push_back(s);
     } else {
-      std::cerr << "usage: vptopo_bench [--out DIR] [--scenes small,medium,large] [--record DIR] [--replay FILE] "
+      std::cerr << "usage: vptopo_bench [--out DIR] [--scenes small,medium,large] [--record DIR] [--replay FILE|DIR] "
                    "[--max-steps N] [--k-rate-sweep]\n";
       return 2;
     }
@@ -230,7 +363,15 @@ int main(int argc, char** argv) {
     result["benchmark"] = "vptopo_bench";
     result["note"] = "Can. = ViewpointCore::update (viewpoint generation + clustering + cost updates); Topo. = TopologyCore::update; thread CPU ms per update (wall_clock: the same in wall time, includes waiting on the shared 2-core machine)";
     slider::topology::TopologyConfig topo_cfg;
-    if (!replay.empty()) {
+    if (!replay.empty() && std::filesystem::is_directory(replay)) {
+      const auto files = slider::bench::FlightFiles::fromDir(replay);
+      std::cerr << "flight " << files.world << ": " << files.dir << "\n";
+      result["replay"] = replay;
+      result["paper_s"] = {{"forest", {{"Can", 0.030}, {"Topo", 0.019}}},
+                           {"garage", {{"Can", 0.022}, {"Topo", 0.009}}},
+                           {"campus", {{"Can", 0.034}, {"Topo", 0.010}}}};
+      result["scenes"][files.world] = runFlight(files, max_steps, topo_cfg);
+    } else if (!replay.empty()) {
       auto rec = slider::viewpoint::loadRecording(replay);
       slider::bench::SyntheticScene scene(rec);
       result["replay"] = replay;
