@@ -6,16 +6,17 @@ planner:
   max_stuck_replans: 10         # replans, [1, 1000]: consecutive stuck replans before a goal is abandoned
   progress_timeout_s: 8.0       # s, [0, 600]: no approach by progress_min_m for this long -> goal abandoned (0 = off)
   progress_min_m: 0.5           # m, [0.01, 10]
+  fly_through: true             # reference goes on past the goal to the next viewpoint (no stop at each goal)
   limits:
     v_max: 5.0                  # m/s, [0.1, 20]
     a_max: 5.0                  # m/s^2, [0.1, 30]
     yaw_rate_max: 1.5           # rad/s, [0.1, 10]
   selection:
-    w_yaw: 1.0                  # [0, 10]: weight of the yaw time in the transition cost
+    w_yaw: 0.0                  # [0, 10]: weight of the yaw time in the transition cost (0: the 360° camera and LiDAR see all around, yaw does not matter)
     w_direction: 0.5            # s/rad, [0, 10]: penalty for turning away from the current velocity
     hysteresis_ratio: 0.8       # [0.01, 1]: switch goal only when the new tour costs < ratio * keep cost
     goal_reached_dist_m: 0.6    # m, [0.01, 10]
-    goal_reached_yaw_rad: 0.4   # rad, [0.01, pi]
+    goal_reached_yaw_rad: 3.14159  # rad, [0.01, pi] (pi: any yaw, omnidirectional sensors)
     graph_attach_radius_m: 8.0  # m, [0.1, 1000]: query points connect to graph nodes within this
   local:
     horizon_m: 12.0             # m, [0.5, 200]: reference path kept this far

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 
@@ -63,6 +64,28 @@ TEST(MissionQuick, ForestLockstepSliceFliesSafelyAndFindsTargets) {
   EXPECT_GT(m.report["table2"]["flight_distance_m"].get<double>(), 100.0);
   EXPECT_GE(m.report["table2"]["targets_found_geometric"].get<int>(), 1);
   EXPECT_GT(m.report["table4"]["frontier_detect_count"].get<int>(), 1000);
+}
+
+// Lockstep is deterministic: the same seed and config give the same flight, sample for
+// sample (positions in the report are the odometry the ground station logged at 10 Hz of
+// sim time), whatever the scheduling of the processes.
+TEST(MissionQuick, LockstepTwiceWithOneSeedGivesTheSameTrajectory) {
+  const std::vector<std::string> args{"--seed", "3", "--time-limit", "25"};
+  const MissionRun a = runMission(args, std::chrono::seconds(600));
+  const MissionRun b = runMission(args, std::chrono::seconds(600));
+  ASSERT_EQ(a.rc, 0) << a.log;
+  ASSERT_EQ(b.rc, 0) << b.log;
+  ASSERT_TRUE(a.report.is_object() && b.report.is_object());
+  const auto& ta = a.report["series"]["trajectory"];
+  const auto& tb = b.report["series"]["trajectory"];
+  ASSERT_GT(ta.size(), 200u) << "too short a flight to compare";
+  ASSERT_EQ(ta.size(), tb.size());
+  double moved = 0.0;
+  for (std::size_t i = 0; i < ta.size(); ++i) {
+    ASSERT_EQ(ta[i], tb[i]) << "runs diverge at sample " << i << " (t = " << ta[i][0] << " s)";
+    if (i > 0) moved += std::hypot(ta[i][1].get<double>() - ta[i - 1][1].get<double>(), ta[i][2].get<double>() - ta[i - 1][2].get<double>());
+  }
+  EXPECT_GT(moved, 10.0) << "the vehicle barely moved: the comparison proves little";
 }
 
 // Issue 10's --quick outcome: the mission ends with every target found. Long (a whole

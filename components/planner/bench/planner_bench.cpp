@@ -1,6 +1,20 @@
 // Planner core benchmark: ATSP solver time, global selection (Sel.) time per replan with
 // 10 / 50 / 150 viewpoint clusters, local planning time per replan on random cluttered maps.
 // Writes <out>/planner_bench.json and prints it.
+//
+//   planner_bench [--out DIR] [--replay DIR [--max-replans N]]
+//
+// --replay DIR: recorded situations of a simulator flight (slider_record, see
+// scripts/record_flights.sh) instead of the synthetic ones. The viewpoint clusters and the
+// topological graph are not recorded: they are rebuilt by replaying DIR/clusters.fcrec (the
+// frontier deltas the stack published) through the viewpoint core (IVC) and the topology core
+// on the grid replica rebuilt from DIR/map_odom.slmo, as the nodes do (viewpoint per delta,
+// topology every 0.2 s, graph paths rebuilt on a new graph version). Every 0.1 s of recorded
+// time (planner.replan_period_s) the planner core replans from the recorded odometry: Sel. =
+// Planner::selectGoal, local planning = Planner::planSelected, timed separately in thread CPU
+// time, exactly the two stages the planner node times. The trajectory being flown passed to
+// the next replan is the bench's own previous one (the start state follows the recorded
+// odometry when the robot is farther than replan_deviation_m from it).
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -8,12 +22,19 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "flight_replay.h"
 #include "slider/planner/atsp.h"
+#include "slider/planner/planner.h"
+#include "slider/topology/topology_core.h"
+#include "slider/viewpoint/delta_recording.h"
+#include "slider/viewpoint/viewpoint_core.h"
 #include "slider/planner/local_planner.h"
 #include "slider/planner/target_selector.h"
 #include "test_grid.h"
@@ -220,26 +241,178 @@ nlohmann::json benchLocal() {
   return j;
 }
 
+
+nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans) {
+  const auto files = bench::FlightFiles::fromDir(dir);
+  const viewpoint::DeltaRecording rec = viewpoint::loadRecording(files.clusters);
+  bench::MapOdomFeed feed(files.map_odom);
+  map::GridReplica grid;
+  viewpoint::ViewpointConfig vcfg;
+  if (files.world == "campus") vcfg.max_height_m = 25.0;  // config/scenarios/campus.yaml
+  viewpoint::ViewpointCore vps(vcfg);
+  topology::TopologyCore topo{topology::TopologyConfig{}};
+  PlannerConfig pcfg;
+  pcfg.selector.v_max = pcfg.local.v_max;  // as the planner node does
+  pcfg.selector.yaw_rate_max = pcfg.local.yaw_rate_max;
+  Planner planner(pcfg);
+  TopoGraphPathsConfig paths_cfg;
+  core::TopoGraph graph;
+  auto paths = std::make_unique<TopoGraphPaths>(graph, &grid, paths_cfg);
+  core::ViewpointClusterSet set;
+  const core::TimeNs period = core::fromSec(0.1), topo_period = core::fromSec(0.2);
+  if (rec.steps.empty()) throw std::runtime_error(files.clusters + ": no steps");
+  core::TimeNs t = rec.steps.front().delta.stamp_ns;
+  const core::TimeNs t_end = rec.steps.back().delta.stamp_ns;
+  core::TimeNs last_topo = t - topo_period;
+  std::size_t next_step = 0;
+  bool new_set = false, full_recheck = false;
+  core::Aabb changed;
+  std::uint64_t graph_version = 0;
+  core::Trajectory cur;
+  bool have_traj = false;
+  std::vector<double> sel_cpu, loc_cpu, sel_wall, loc_wall, vcs, vps_n, graph_nodes, atsp_nodes;
+  int replans = 0, with_goal = 0, success = 0, braking = 0, kept = 0, new_goals = 0, exact = 0, colliding = 0;
+  std::map<std::string, int> failures;
+  while (t <= t_end && static_cast<std::size_t>(replans) < max_replans) {
+    const auto fed = feed.feedUntil(t, grid);
+    full_recheck = full_recheck || fed.keyframe;
+    if (!fed.added_w.empty()) changed.extend(fed.added_w);
+    while (next_step < rec.steps.size() && rec.steps[next_step].delta.stamp_ns <= t) {
+      const auto& st = rec.steps[next_step++];
+      (void)vps.update(st.delta, st.robot_w, grid);
+      new_set = true;
+    }
+    if (new_set) set = vps.clusterSet(t);
+    if (t - last_topo >= topo_period && feed.lastOdom()) {
+      topology::TopologyInput in;
+      in.robot_w = feed.lastOdom()->pose_w.position;
+      in.clusters = new_set ? &set : nullptr;
+      if (!full_recheck) {
+        core::Aabb box = changed;
+        const double infl = feed.firstUpdate() ? feed.firstUpdate()->inflation_radius_m : 0.0;
+        if (!box.empty()) {
+          box.min -= Vec3::Constant(infl);
+          box.max += Vec3::Constant(infl);
+        }
+        in.map_changed_w = box;
+      }
+      (void)topo.update(in, grid);
+      new_set = false;
+      full_recheck = false;
+      changed = core::Aabb{};
+      last_topo = t;
+      if (topo.version() != graph_version) {
+        graph = topo.graph(t);
+        paths = std::make_unique<TopoGraphPaths>(graph, &grid, paths_cfg);
+        graph_version = topo.version();
+      }
+    }
+    if (feed.lastOdom() && !set.clusters.empty()) {
+      PlannerInput in;
+      in.now_ns = t;
+      in.odometry = *feed.lastOdom();
+      in.clusters = &set;
+      in.paths = paths.get();
+      in.map = &grid;
+      in.current = have_traj ? &cur : nullptr;
+      auto w0 = Clock::now();
+      double c0 = cpuMs();
+      PlannerOutput out = planner.selectGoal(in);
+      sel_cpu.push_back(cpuMs() - c0);
+      sel_wall.push_back(msSince(w0));
+      w0 = Clock::now();
+      c0 = cpuMs();
+      out = planner.planSelected(in, std::move(out));
+      loc_cpu.push_back(cpuMs() - c0);
+      loc_wall.push_back(msSince(w0));
+      ++replans;
+      with_goal += out.selection.has_goal;
+      success += out.local_success;
+      braking += out.braking;
+      kept += out.selection.stats.kept_previous;
+      new_goals += out.selection.has_goal && !out.selection.stats.kept_previous;
+      exact += out.selection.stats.atsp_exact;
+      if (out.local.failure != LocalFailure::kNone) ++failures[toString(out.local.failure)];
+      if (!out.trajectory.pieces.empty() && !planner.localPlanner().check(out.trajectory, grid).collision_free) ++colliding;
+      vcs.push_back(out.selection.stats.clusters_used);
+      vps_n.push_back(out.selection.stats.viewpoints);
+      atsp_nodes.push_back(out.selection.stats.atsp_nodes);
+      graph_nodes.push_back(static_cast<double>(graph.nodes.size()));
+      cur = out.trajectory;
+      cur.stamp_ns = t;
+      have_traj = !cur.pieces.empty();
+    }
+    t += period;
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  };
+  auto maxOf = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
+  nlohmann::json j;
+  j["source"] = files.dir;
+  j["replans"] = replans;
+  j["flight_s"] = core::toSec(t_end - rec.steps.front().delta.stamp_ns);
+  j["selection"] = {{"cpu", summary(sel_cpu)}, {"wall", summary(sel_wall)}};
+  j["local_planning"] = {{"cpu", summary(loc_cpu)}, {"wall", summary(loc_wall)}};
+  j["replans_with_goal"] = with_goal;
+  j["local_success"] = success;
+  j["braking"] = braking;
+  j["kept_previous_goal"] = kept;
+  j["new_goals"] = new_goals;
+  j["atsp_exact"] = exact;
+  j["returned_colliding"] = colliding;
+  j["local_failures"] = failures;
+  j["vcs_used_mean"] = mean(vcs);
+  j["vcs_used_max"] = maxOf(vcs);
+  j["viewpoints_mean"] = mean(vps_n);
+  j["atsp_nodes_mean"] = mean(atsp_nodes);
+  j["atsp_nodes_max"] = maxOf(atsp_nodes);
+  j["graph_nodes_mean"] = mean(graph_nodes);
+  j["map_updates_applied"] = feed.updates();
+  j["map_updates_rejected"] = feed.rejected();
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string out_dir = "bench_results";
+  std::string out_dir = "bench_results", replay;
+  std::size_t max_replans = 1'000'000;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) out_dir = argv[++i];
     else if (a.rfind("--out=", 0) == 0) out_dir = a.substr(6);
-    else { std::cerr << "usage: planner_bench [--out DIR]\n"; return 2; }
+    else if (a == "--replay" && i + 1 < argc) replay = argv[++i];
+    else if (a == "--max-replans" && i + 1 < argc) max_replans = std::stoul(argv[++i]);
+    else { std::cerr << "usage: planner_bench [--out DIR] [--replay DIR [--max-replans N]]\n"; return 2; }
   }
-  nlohmann::json j;
-  j["atsp"] = benchAtsp();
-  for (int n : {10, 50, 150}) {
-    j["selection_tour"]["vc" + std::to_string(n)] = benchSelection(n, SelectionMode::kTour);
-    j["selection_greedy"]["vc" + std::to_string(n)] = benchSelection(n, SelectionMode::kGreedyNearest);
+  try {
+    nlohmann::json j;
+    if (!replay.empty()) {
+      j["benchmark"] = "planner_recorded";
+      j["note"] = "Sel. = Planner::selectGoal, local = Planner::planSelected per replan (0.1 s of recorded time), thread CPU ms (wall: the same in wall time)";
+      j["paper_sel_s"] = {{"forest", 0.014}, {"garage", 0.010}, {"campus", 0.009}};
+      const auto files = bench::FlightFiles::fromDir(replay);
+      j["worlds"][files.world] = benchRecorded(replay, max_replans);
+    } else {
+      j["atsp"] = benchAtsp();
+      for (int n : {10, 50, 150}) {
+        j["selection_tour"]["vc" + std::to_string(n)] = benchSelection(n, SelectionMode::kTour);
+        j["selection_greedy"]["vc" + std::to_string(n)] = benchSelection(n, SelectionMode::kGreedyNearest);
+      }
+      j["local_planning"] = benchLocal();
+    }
+    std::filesystem::create_directories(out_dir);
+    const auto path = std::filesystem::path(out_dir) / "planner_bench.json";
+    std::ofstream f(path);
+    f << j.dump(2) << "\n";
+    if (!f) throw std::runtime_error("cannot write " + path.string());
+    std::cout << j.dump(2) << "\nwritten to " << path << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "planner_bench: " << e.what() << "\n";
+    return 1;
   }
-  j["local_planning"] = benchLocal();
-  std::filesystem::create_directories(out_dir);
-  const auto path = std::filesystem::path(out_dir) / "planner_bench.json";
-  std::ofstream(path) << j.dump(2) << "\n";
-  std::cout << j.dump(2) << "\nwritten to " << path << "\n";
   return 0;
 }

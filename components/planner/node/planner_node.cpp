@@ -28,6 +28,7 @@ class PlannerNode {
     c.get("max_stuck_replans", cfg_.max_stuck_replans, {1, 1000}, "replans");
     c.get("progress_timeout_s", cfg_.progress_timeout_s, {0.0, 600.0}, "s");
     c.get("progress_min_m", cfg_.progress_min_m, {0.01, 10.0}, "m");
+    c.get("fly_through", cfg_.fly_through);
     auto lim = c.section("limits");
     lim.get("v_max", cfg_.local.v_max, {0.1, 20.0}, "m/s");
     lim.get("a_max", cfg_.local.a_max, {0.1, 30.0}, "m/s^2");
@@ -140,6 +141,13 @@ class PlannerNode {
       return;
     }
     auto& st = ctx_.stats();
+    const SelectionStats& sel = out.selection.stats;
+    if (sel.previous_reached) st.add("planner.goal_reached");
+    if (sel.previous_gone) st.add("planner.goal_cluster_gone");
+    if (out.selection.has_goal && !sel.kept_previous) st.add("planner.goal_new");
+    if (out.braking) st.add("planner.braking_replans");
+    if (out.status.state == core::PlannerState::kStuck) st.add("planner.stuck_replans");
+    if (out.status.detail.find("abandoned") != std::string::npos) st.add("planner.goal_abandoned");
     st.add("planner.astar_expansions", static_cast<std::uint64_t>(out.local.astar_expansions));
     st.set("planner.corridor_boxes", static_cast<std::uint64_t>(out.local.corridor_boxes));
     st.set("planner.refine_iterations", static_cast<std::uint64_t>(out.local.refine_iterations));

@@ -77,19 +77,29 @@ PlanStart Planner::startState(const PlannerInput& in) const {
 }
 
 PlannerOutput Planner::planAlong(const PlannerInput& in, const PlanStart& s, const Vec3& goal_w, double goal_yaw,
-                                 PlannerOutput out) {
+                                 PlannerOutput out, const Vec3* next_w) {
   const GraphPath gp = in.paths->shortestPath(s.position_w, goal_w);
   std::vector<Vec3> full = gp.found && gp.waypoints_w.size() >= 2 ? gp.waypoints_w : std::vector<Vec3>{s.position_w, goal_w};
   full.front() = s.position_w;
+  full.back() = goal_w;
+  const std::size_t goal_index = full.size() - 1;
   // Pull the string from the robot: skip graph nodes behind it when a later waypoint inside
   // the window is in inflated line of sight (the graph attaches the robot to a nearby node,
-  // which may lie behind it).
-  for (std::size_t j = full.size() - 1; j >= 2; --j) {
+  // which may lie behind it). Never past the goal.
+  for (std::size_t j = goal_index; j >= 2; --j) {
     if (in.map->inWindow(full[j]) && (full[j] - s.position_w).norm() <= cfg_.local.horizon_m &&
         in.map->lineFree(s.position_w, full[j], true)) {
       full.erase(full.begin() + 1, full.begin() + static_cast<std::ptrdiff_t>(j));
       break;
     }
+  }
+  // Fly through: go on toward the next viewpoint (graph path, else straight).
+  if (next_w != nullptr && cfg_.fly_through && core::allFinite(*next_w) && (*next_w - goal_w).norm() > 1e-3) {
+    const GraphPath np = in.paths->shortestPath(goal_w, *next_w);
+    if (np.found && np.waypoints_w.size() >= 2) {
+      for (std::size_t k = 1; k + 1 < np.waypoints_w.size(); ++k) full.push_back(np.waypoints_w[k]);
+    }
+    full.push_back(*next_w);
   }
   out.reference_w = truncatePath(full, cfg_.local.horizon_m);
   LocalPlanResult lr = local_.plan(s, out.reference_w, goal_yaw, *in.map, in.now_ns, in.current);
@@ -142,7 +152,9 @@ PlannerOutput Planner::planSelected(const PlannerInput& in, PlannerOutput out) {
     out.status.detail = out.selection.detail;
   } else {
     out.status.goal_cluster_id = out.selection.goal.vc_id;
-    out = planAlong(in, s, out.selection.goal.position_w, out.selection.goal.yaw_rad, std::move(out));
+    const Vec3 next = out.selection.next_w;
+    out = planAlong(in, s, out.selection.goal.position_w, out.selection.goal.yaw_rad, std::move(out),
+                    out.selection.has_next ? &next : nullptr);
     const std::uint32_t fid = out.selection.goal.frontier_id;
     if (out.status.state == core::PlannerState::kStuck) {
       stuck_count_ = (stuck_goal_ == fid) ? stuck_count_ + 1 : 1;

@@ -219,6 +219,10 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
     res.tour.push_back(vcs.clusters[vc_order[static_cast<std::size_t>(final_order[k] - 1)]].id);
 
   if (keep) {
+    if (final_order.size() > 2) {
+      res.has_next = true;
+      res.next_w = pts[static_cast<std::size_t>(final_order[2])];
+    }
     res.stats.kept_previous = true;
     res.has_goal = true;
     res.goal = *goal_;
@@ -261,6 +265,11 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
   const AtspResult inner = solveOpenAtsp(M, cfg_.atsp);
   const Node& g = cand[members[static_cast<std::size_t>(inner.order.at(1) - 1)]];
   goal_ = Goal{g.p, g.yaw, g.vc_id, g.frontier_id};
+  if (inner.order.size() > 2) {
+    const auto k = static_cast<Eigen::Index>(inner.order[2]);
+    res.has_next = true;
+    res.next_w = (has_next && k == nn - 1) ? next_p : cand[members[static_cast<std::size_t>(k - 1)]].p;
+  }
   res.has_goal = true;
   res.goal = *goal_;
   res.detail = "tour: new goal";

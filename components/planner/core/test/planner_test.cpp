@@ -180,3 +180,58 @@ TEST(Planner, NanPoseAndGoalRejected) {
   const auto o = planner.planToGoal(PlannerInput{0, odom, &set, &none, &g, nullptr}, Vec3(3, 0, 1), 0.0);
   EXPECT_EQ(o.status.state, core::PlannerState::kReturning);
 }
+
+// Two viewpoint clusters on a line: with fly_through the robot passes the first goal at
+// speed on its way to the second; without it, it slows to (almost) a stop there.
+TEST(Planner, FliesThroughTheGoalTowardTheNextViewpoint) {
+  auto speedAtFirstGoal = [](bool fly_through) {
+    TestGrid g(Vec3(-5, -10, -2), Vec3(40, 10, 4), 0.1);
+    core::ViewpointClusterSet set = singleGoal(Vec3(10, 0, 1), 0.0, 1);
+    set.clusters.push_back(singleGoal(Vec3(22, 0, 1), 0.0, 2).clusters[0]);
+    FunctionPathProvider straight([](const Vec3& a, const Vec3& b) {
+      GraphPath p;
+      p.found = true;
+      p.waypoints_w = {a, b};
+      p.length_m = (b - a).norm();
+      return p;
+    });
+    PlannerConfig cfg;
+    cfg.fly_through = fly_through;
+    Planner planner(cfg);
+    core::Odometry odom;
+    odom.pose_w = core::Pose::fromYaw(Vec3(0, 0, 1), 0.0);
+    core::Trajectory cur;
+    core::TimeNs now = 0;
+    double closest = 1e9, speed_at_closest = -1.0;
+    bool collided = false;
+    for (int k = 0; k < 200 && odom.pose_w.position.x() < 14.0; ++k) {
+      g.setWindow(odom.pose_w.position, Vec3(15, 8, 3));
+      const auto o = planner.replan(PlannerInput{now, odom, &set, &straight, &g, cur.pieces.empty() ? nullptr : &cur});
+      if (k == 0) {
+        EXPECT_EQ(o.status.goal_w.x(), 10.0) << "the first goal is the nearer cluster";
+      }
+      cur = o.trajectory;
+      for (double t = 0.0; t < 0.1; t += 0.01) {
+        const auto st = cur.evaluate(now + core::fromSec(t));
+        collided |= g.isInflated(st.position);
+        const double d = (st.position - Vec3(10, 0, 1)).norm();
+        if (d < closest) {
+          closest = d;
+          speed_at_closest = st.velocity.norm();
+        }
+      }
+      now += core::fromSec(0.1);
+      const auto st = cur.evaluate(now);
+      odom.pose_w = core::Pose::fromYaw(st.position, st.yaw);
+      odom.velocity_w = st.velocity;
+    }
+    EXPECT_LT(closest, 0.6) << "the robot never came near the goal";
+    EXPECT_FALSE(collided);
+    return speed_at_closest;
+  };
+  const double through = speedAtFirstGoal(true), stop = speedAtFirstGoal(false);
+  // Without fly-through the robot brakes toward the goal until it counts as reached
+  // (goal_reached_dist_m), then turns to the next one.
+  EXPECT_GT(through, 3.0) << "fly-through should pass the goal at speed (stop: " << stop << " m/s)";
+  EXPECT_GT(through, stop + 1.0) << "fly-through " << through << " m/s vs stop " << stop << " m/s";
+}

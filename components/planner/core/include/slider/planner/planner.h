@@ -31,6 +31,10 @@ struct PlannerConfig {
   // cluster resolving). 0 disables it. (s), [0, 600]; (m), (0, 10].
   double progress_timeout_s = 8.0;
   double progress_min_m = 0.5;
+  // The reference path goes on past the goal toward the next viewpoint of the tour, so the
+  // trajectory flies through the goal instead of stopping at it (sensors are omnidirectional:
+  // a viewpoint is a place to pass, not to hover at). false: stop at every goal.
+  bool fly_through = true;
   void validate() const;
 };
 
@@ -81,7 +85,7 @@ class Planner {
  private:
   PlanStart startState(const PlannerInput& in) const;
   PlannerOutput planAlong(const PlannerInput& in, const PlanStart& s, const Vec3& goal_w, double goal_yaw,
-                          PlannerOutput out);
+                          PlannerOutput out, const Vec3* next_w = nullptr);
   void validateInput(const PlannerInput& in, bool need_clusters) const;
 
   PlannerConfig cfg_;

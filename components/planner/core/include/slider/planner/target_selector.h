@@ -60,6 +60,10 @@ struct SelectionResult {
   bool has_goal = false;
   Goal goal;
   std::vector<std::uint32_t> tour;     // VC ids in visiting order
+  // Where the tour goes after the goal (the next viewpoint of the first VC, else the next
+  // VC's representative): the planner flies through the goal toward it (PlannerConfig::fly_through).
+  bool has_next = false;
+  Vec3 next_w = Vec3::Zero();
   std::uint32_t remaining_frontier_clusters = 0;
   SelectionStats stats;
   std::string detail;
