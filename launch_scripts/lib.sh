@@ -19,6 +19,27 @@ SUPERVISED_PIDS=()
 # supervise NAME LOGDIR CMD...: runs CMD, restarting it when it exits non-zero (crash,
 # kill -9) until it exits 0 (mission over) or the run stops. Restarts are logged to
 # LOGDIR/restarts.log as "<unix time> <name> <exit code>".
+# claim_domain [N]: prints a DDS domain id no other run on this host holds (N if given and
+# free, else a free one in 100..199), holding it by a lock directory under
+# ${TMPDIR:-/tmp}/slider-domains until the owning process (pid $$) exits; a stale claim
+# (its owner gone) is taken over. Concurrent runs on one host then never share a domain.
+claim_domain() {
+  local want=${1:-} base="${TMPDIR:-/tmp}/slider-domains" d start i
+  mkdir -p "$base" || die "cannot create $base"
+  start=$(( RANDOM % 100 ))
+  for i in $(seq 0 99); do
+    d=${want:-$(( 100 + (start + i) % 100 ))}
+    if mkdir "$base/$d" 2>/dev/null || { ! kill -0 "$(cat "$base/$d/pid" 2>/dev/null)" 2>/dev/null && rm -rf "$base/$d" && mkdir "$base/$d" 2>/dev/null; }; then
+      echo $$ >"$base/$d/pid"
+      echo "$d"
+      return 0
+    fi
+    [ -n "$want" ] && die "DDS domain $want is in use by another run on this host (pid $(cat "$base/$d/pid" 2>/dev/null)); pick another --domain"
+  done
+  die "no free DDS domain in 100..199 (see $base)"
+}
+release_domain() { rm -rf "${TMPDIR:-/tmp}/slider-domains/$1"; }
+
 supervise() {
   local name=$1 logdir=$2; shift 2
   (

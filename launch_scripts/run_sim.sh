@@ -67,7 +67,7 @@ run_id=${run_id//[:\/]/_}
 run_dir="$out/$run_id"
 logdir="$run_dir/logs"
 mkdir -p "$logdir" || die "cannot create $logdir"
-[ -n "$domain" ] || domain=$(( (RANDOM % 100) + 100 ))
+domain=$(claim_domain "$domain") || exit 2
 export SLIDER_DOMAIN=$domain
 dds_profile "$profile"
 
@@ -79,7 +79,7 @@ launch() {
     "${scenario_cfg[@]+"${scenario_cfg[@]}"}" "${variant_cfg[@]+"${variant_cfg[@]}"}" "$@" "${extra[@]+"${extra[@]}"}"
 }
 
-cleanup() { stop_all "$logdir"; }
+cleanup() { stop_all "$logdir"; release_domain "$domain"; }
 trap 'echo "run_sim: interrupted, stopping"; cleanup; exit 130' INT TERM
 
 echo "run_sim: world=$world seed=$seed mode=$mode variant=$variant domain=$domain -> $run_dir"
