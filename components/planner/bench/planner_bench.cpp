@@ -58,6 +58,7 @@ nlohmann::json summary(std::vector<double> ms) {
   j["n"] = ms.size();
   j["mean_ms"] = mean;
   j["std_ms"] = std::sqrt(var / static_cast<double>(ms.size()));
+  j["p50_ms"] = ms[std::min(ms.size() - 1, static_cast<std::size_t>(std::ceil(0.5 * static_cast<double>(ms.size()))) - 1)];
   j["p95_ms"] = p95;
   j["max_ms"] = ms.back();
   return j;
