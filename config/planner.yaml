@@ -6,7 +6,7 @@ planner:
   max_stuck_replans: 10         # replans, [1, 1000]: consecutive stuck replans before a goal is abandoned
   progress_timeout_s: 8.0       # s, [0, 600]: no approach by progress_min_m for this long -> goal abandoned (0 = off)
   progress_min_m: 0.5           # m, [0.01, 10]
-  fly_through: true             # reference goes on past the goal to the next viewpoint (no stop at each goal)
+  fly_through: false            # true: reference goes on past the goal to the next viewpoint (forest seed 1, 200 s: 1.38 m/s vs 1.85 m/s without: off)
   limits:
     v_max: 5.0                  # m/s, [0.1, 20]
     a_max: 5.0                  # m/s^2, [0.1, 30]

@@ -34,7 +34,7 @@ struct PlannerConfig {
   // The reference path goes on past the goal toward the next viewpoint of the tour, so the
   // trajectory flies through the goal instead of stopping at it (sensors are omnidirectional:
   // a viewpoint is a place to pass, not to hover at). false: stop at every goal.
-  bool fly_through = true;
+  bool fly_through = false;
   void validate() const;
 };
 
