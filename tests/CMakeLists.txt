@@ -13,3 +13,11 @@ slider_add_test(NAME mission_quick_test LABEL integration SOURCES integration/mi
   DEPS slider_test_support nlohmann_json::nlohmann_json TIMEOUT 3100)
 
 slider_add_bench(NAME dds_bench SOURCES bench/dds_bench.cpp DEPS slider_test_support nlohmann_json::nlohmann_json CLI11::CLI11)
+
+# The head of a recorded forest flight (tests/fixtures/forest_head) through the frontier,
+# viewpoint and topology cores (no DDS).
+if(TARGET frontier_core AND TARGET viewpoint_core AND TARGET topology_core)
+  slider_add_test(NAME flight_fixture_test LABEL unit SOURCES component/flight_fixture_test.cpp
+    DEPS frontier_core viewpoint_core topology_core slider::map TIMEOUT 60)
+  target_include_directories(flight_fixture_test PRIVATE ${CMAKE_SOURCE_DIR}/components/topology/bench)
+endif()
