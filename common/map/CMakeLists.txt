@@ -14,3 +14,5 @@ add_library(slider::map ALIAS slider_map)
 slider_add_test(NAME slider_map_test LABEL unit
   SOURCES test/sliding_index_test.cpp test/occupancy_grid_test.cpp test/grid_replica_test.cpp
   DEPS slider::map)
+
+slider_add_bench(NAME grid_bench SOURCES bench/grid_bench.cpp DEPS slider::map benchmark::benchmark)

@@ -195,9 +195,8 @@ bool OccupancyGrid::traverse(const Vec3& a_w, const Vec3& b_w,
 bool OccupancyGrid::lineFree(const Vec3& a_w, const Vec3& b_w, bool inflated) const {
   if (!a_w.allFinite() || !b_w.allFinite()) return false;
   const Vec3i end_cell = index_.toGlobal(b_w);
-  const bool blocked = walk(a_w, b_w, [&](const Vec3i& c, double) {
+  const bool blocked = walk(a_w, b_w, [&](const Vec3i& c, double, std::size_t a) {
     if (c == end_cell) return false;
-    const std::size_t a = index_.address(c);
     return inflated ? countAt(a) != 0 : bit(a);
   });
   return !blocked;
@@ -210,8 +209,7 @@ std::optional<RayHit> OccupancyGrid::raycast(const Vec3& origin_w, const Vec3& d
     return std::nullopt;
   const Vec3 u = dir_w / n;
   std::optional<RayHit> hit;
-  walk(origin_w, origin_w + u * max_range_m, [&](const Vec3i& c, double t) {
-    const std::size_t a = index_.address(c);
+  walk(origin_w, origin_w + u * max_range_m, [&](const Vec3i& c, double t, std::size_t a) {
     if (inflated ? countAt(a) == 0 : !bit(a)) return false;
     hit = RayHit{c, t * max_range_m, origin_w + u * (t * max_range_m)};
     return true;

@@ -177,9 +177,9 @@ ScanInsertStats SlidingMap::insertScan(const core::LidarScan& scan) {
   if (raycast) {
     for (const Vec3& p : ray_ends) {
       const Vec3i end = idx.toGlobal(p);
-      grid_.walk(origin, p, [&](const Vec3i& c, double) {
+      grid_.walk(origin, p, [&](const Vec3i& c, double, std::size_t addr) {
         if (c == end) return true;
-        const auto a = static_cast<std::uint32_t>(idx.address(c));
+        const auto a = static_cast<std::uint32_t>(addr);
         if ((counters_[a] & (kHitFlag | kMissFlag)) == 0) {
           counters_[a] |= kMissFlag;
           touched_.push_back(a);

@@ -15,6 +15,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 #include "slider/map/sliding_index.h"
@@ -127,7 +128,8 @@ class OccupancyGrid {
   // fn(idx_g, t_enter in [0,1]) returns true. Returns true when stopped by fn.
   bool traverse(const Vec3& a_w, const Vec3& b_w, const std::function<bool(const Vec3i&, double)>& fn) const;
 
-  // The same walk without std::function: visit(idx_g, t_enter) -> bool (true stops).
+  // The same walk without std::function: visit(idx_g, t_enter) -> bool (true stops), or
+  // visit(idx_g, t_enter, address) with the cell's memory slot.
   template <class Visit>
   bool walk(const Vec3& a_w, const Vec3& b_w, Visit&& visit) const;
 
@@ -200,8 +202,15 @@ inline bool OccupancyGrid::walk(const Vec3& a_w, const Vec3& b_w, Visit&& visit)
   }
   double t_enter = t0;
   const std::int64_t max_steps = static_cast<std::int64_t>(index_.size().sum()) + 8;
+  // The ring-buffer slot follows the cell incrementally (no modulo per cell).
+  const Vec3i size = index_.size();
+  Vec3i local = index_.toLocal(cell);
   for (std::int64_t n = 0; n < max_steps; ++n) {
-    if (visit(static_cast<const Vec3i&>(cell), t_enter)) return true;
+    if constexpr (std::is_invocable_v<Visit, const Vec3i&, double, std::size_t>) {
+      if (visit(static_cast<const Vec3i&>(cell), t_enter, index_.addressLocal(local))) return true;
+    } else {
+      if (visit(static_cast<const Vec3i&>(cell), t_enter)) return true;
+    }
     if (cell == end_cell) return false;
     int m = 0;
     if (t_max[1] < t_max[m]) m = 1;
@@ -210,7 +219,10 @@ inline bool OccupancyGrid::walk(const Vec3& a_w, const Vec3& b_w, Visit&& visit)
     t_enter = t_max[m];
     cell[m] += step[m];
     t_max[m] += t_delta[m];
-    if (!win.contains(cell)) return false;
+    if (cell[m] < win.min[m] || cell[m] > win.max[m]) return false;
+    local[m] += step[m];
+    if (local[m] == size[m]) local[m] = 0;
+    else if (local[m] < 0) local[m] = size[m] - 1;
   }
   return false;
 }
