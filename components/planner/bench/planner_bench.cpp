@@ -272,7 +272,7 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans) {
   core::Trajectory cur;
   bool have_traj = false;
   std::vector<double> sel_cpu, loc_cpu, sel_wall, loc_wall, vcs, vps_n, graph_nodes, atsp_nodes;
-  int replans = 0, with_goal = 0, success = 0, braking = 0, kept = 0, new_goals = 0, exact = 0, colliding = 0;
+  int replans = 0, with_goal = 0, success = 0, braking = 0, kept = 0, new_goals = 0, exact = 0, colliding = 0, colliding_braking = 0, start_inflated = 0, colliding_start_inflated = 0;
   std::map<std::string, int> failures;
   while (t <= t_end && static_cast<std::size_t>(replans) < max_replans) {
     const auto fed = feed.feedUntil(t, grid);
@@ -334,7 +334,14 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans) {
       new_goals += out.selection.has_goal && !out.selection.stats.kept_previous;
       exact += out.selection.stats.atsp_exact;
       if (out.local.failure != LocalFailure::kNone) ++failures[toString(out.local.failure)];
-      if (!out.trajectory.pieces.empty() && !planner.localPlanner().check(out.trajectory, grid).collision_free) ++colliding;
+      // The returned trajectory checked on the grid it was planned on (what the node would publish).
+      const bool inflated_start = grid.isInflated(in.odometry.pose_w.position);
+      start_inflated += inflated_start ? 1 : 0;
+      if (!out.trajectory.pieces.empty() && !planner.localPlanner().check(out.trajectory, grid).collision_free) {
+        ++colliding;
+        colliding_braking += out.braking ? 1 : 0;
+        colliding_start_inflated += inflated_start ? 1 : 0;
+      }
       vcs.push_back(out.selection.stats.clusters_used);
       vps_n.push_back(out.selection.stats.viewpoints);
       atsp_nodes.push_back(out.selection.stats.atsp_nodes);
@@ -364,6 +371,9 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans) {
   j["new_goals"] = new_goals;
   j["atsp_exact"] = exact;
   j["returned_colliding"] = colliding;
+  j["returned_colliding_braking"] = colliding_braking;
+  j["returned_colliding_odometry_in_inflated_cell"] = colliding_start_inflated;
+  j["replans_odometry_in_inflated_cell"] = start_inflated;
   j["local_failures"] = failures;
   j["vcs_used_mean"] = mean(vcs);
   j["vcs_used_max"] = maxOf(vcs);

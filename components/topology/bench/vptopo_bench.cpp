@@ -4,7 +4,7 @@
 // recorded simulator flight.
 //
 //   vptopo_bench [--out DIR] [--scenes small,medium,large] [--record DIR] [--replay FILE|DIR]
-//                [--max-steps N] [--k-rate-sweep]
+//                [--max-steps N] [--k-rate-sweep] [--no-recluster]
 //
 // --replay DIR: a flight recorded by slider_record (scripts/record_flights.sh): the frontier
 // cluster deltas the stack's frontier node published (DIR/clusters.fcrec) are applied in order,
@@ -206,7 +206,7 @@ nlohmann::json run(slider::bench::SyntheticScene& scene, std::vector<slider::vie
 
 // A recorded flight (see the header comment).
 nlohmann::json runFlight(const slider::bench::FlightFiles& files, std::size_t max_steps,
-                         const slider::topology::TopologyConfig& topo_cfg) {
+                         const slider::topology::TopologyConfig& topo_cfg, bool with_recluster) {
   using namespace slider;
   const viewpoint::DeltaRecording rec = viewpoint::loadRecording(files.clusters);
   if (rec.steps.empty()) throw std::runtime_error(files.clusters + ": no steps");
@@ -247,14 +247,16 @@ nlohmann::json runFlight(const slider::bench::FlightFiles& files, std::size_t ma
     unreachable = si.unreachable_clusters;
     max_live = std::max(max_live, si.live_clusters);
     max_vcs = std::max(max_vcs, si.total_vcs);
-    t0 = Stamp{};
-    (void)re.update(step.delta, robot, grid);
-    t1 = Stamp{};
-    t_re.push_back(ms(t0, t1));
-    w_re.push_back(wallMs(t0, t1));
+    if (with_recluster) {
+      t0 = Stamp{};
+      (void)re.update(step.delta, robot, grid);
+      t1 = Stamp{};
+      t_re.push_back(ms(t0, t1));
+      w_re.push_back(wallMs(t0, t1));
+    }
     if (k >= total * 3 / 4) {
       t_ivc_late.push_back(t_ivc.back());
-      t_re_late.push_back(t_re.back());
+      if (with_recluster) t_re_late.push_back(t_re.back());
     }
     const core::ViewpointClusterSet set = ivc.clusterSet(step.delta.stamp_ns);
     for (const auto& c : set.clusters)
@@ -307,11 +309,13 @@ nlohmann::json runFlight(const slider::bench::FlightFiles& files, std::size_t ma
   j["published_viewpoints_in_inflated_cells"] = vp_in_obstacle;
   j["can_ivc"] = summary(t_ivc);
   j["can_ivc_last_quarter"] = summary(t_ivc_late);
-  j["can_recluster"] = summary(t_re);
-  j["can_recluster_last_quarter"] = summary(t_re_late);
-  j["ivc_speedup_mean"] = j["can_recluster"]["mean_ms"].get<double>() / std::max(1e-9, j["can_ivc"]["mean_ms"].get<double>());
-  j["ivc_speedup_last_quarter"] = j["can_recluster_last_quarter"]["mean_ms"].get<double>() /
-                                   std::max(1e-9, j["can_ivc_last_quarter"]["mean_ms"].get<double>());
+  if (with_recluster) {
+    j["can_recluster"] = summary(t_re);
+    j["can_recluster_last_quarter"] = summary(t_re_late);
+    j["ivc_speedup_mean"] = j["can_recluster"]["mean_ms"].get<double>() / std::max(1e-9, j["can_ivc"]["mean_ms"].get<double>());
+    j["ivc_speedup_last_quarter"] = j["can_recluster_last_quarter"]["mean_ms"].get<double>() /
+                                     std::max(1e-9, j["can_ivc_last_quarter"]["mean_ms"].get<double>());
+  }
   j["topo"] = summary(t_topo);
   j["wall_clock"] = {{"can_ivc", summary(w_ivc)}, {"can_recluster", summary(w_re)}, {"topo", summary(w_topo)}};
   j["topo_astar_searches"] = astar;
@@ -332,7 +336,7 @@ int main(int argc, char** argv) {
   std::string out_dir = "bench_results", record_dir, replay;
   std::vector<std::string> scenes = {"small", "medium", "large"};
   std::size_t max_steps = 1'000'000;
-  bool k_sweep = false;
+  bool k_sweep = false, no_recluster = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -347,13 +351,14 @@ int main(int argc, char** argv) {
     else if (a == "--replay") replay = next();
     else if (a == "--max-steps") max_steps = std::stoul(next());
     else if (a == "--k-rate-sweep") k_sweep = true;
+    else if (a == "--no-recluster") no_recluster = true;  // flight replay: IVC + Topo. only (profiling)
     else if (a == "--scenes") {
       scenes.clear();
       std::stringstream ss(next());
       for (std::string s; std::getline(ss, s, ',');) scenes.push_back(s);
     } else {
       std::cerr << "usage: vptopo_bench [--out DIR] [--scenes small,medium,large] [--record DIR] [--replay FILE|DIR] "
-                   "[--max-steps N] [--k-rate-sweep]\n";
+                   "[--max-steps N] [--k-rate-sweep] [--no-recluster]\n";
       return 2;
     }
   }
@@ -370,7 +375,7 @@ int main(int argc, char** argv) {
       result["paper_s"] = {{"forest", {{"Can", 0.030}, {"Topo", 0.019}}},
                            {"garage", {{"Can", 0.022}, {"Topo", 0.009}}},
                            {"campus", {{"Can", 0.034}, {"Topo", 0.010}}}};
-      result["scenes"][files.world] = runFlight(files, max_steps, topo_cfg);
+      result["scenes"][files.world] = runFlight(files, max_steps, topo_cfg, !no_recluster);
     } else if (!replay.empty()) {
       auto rec = slider::viewpoint::loadRecording(replay);
       slider::bench::SyntheticScene scene(rec);
