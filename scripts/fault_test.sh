@@ -33,6 +33,9 @@
 # runs' echo logs in <run>/echo.log). Prints the table. Exit 0 = every check passed, else 1
 # with a one-line reason per failed check ("FAIL <component>: <reason>"); 2 = usage/setup.
 # Every process started here is stopped on exit (trap), also on Ctrl-C.
+# The whole script is one compound command: bash parses it completely before running it, so
+# editing this file while a suite runs cannot change the running suite.
+{
 set -uo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 
@@ -68,7 +71,8 @@ export CYCLONEDDS_URI="file://$ROOT/config/dds/loopback.xml"   # as run_sim.sh -
 if [ -n "$analyze" ]; then
   suite=$(cd "$analyze" && pwd) || exit 2
   names=()
-  for f in "$suite"/kill_*.env "$suite"/baseline.env; do [ -f "$f" ] && names+=("$(basename "$f" .env)"); done
+  for c in sliding_map frontier viewpoint topology planner; do [ -f "$suite/kill_$c.env" ] && names+=("kill_$c"); done
+  [ -f "$suite/baseline.env" ] && names+=(baseline)
   [ ${#names[@]} -gt 0 ] || { echo "fault_test: --analyze: no *.env in $suite" >&2; exit 2; }
   kill_at=$(grep -h '^kill_at=' "$suite"/*.env | head -n 1 | cut -d= -f2); kill_at=${kill_at:-40}
 else
@@ -119,7 +123,13 @@ output_topic() {
 # run_mission NAME COMPONENT|"" -> runs one mission; writes $suite/NAME.env (facts for the analysis)
 run_mission() {
   local name=$1 victim=$2
-  local domain=$(( 200 + RANDOM % 32 ))
+  # 220..231: outside run_sim.sh's automatic range (100..199) and netns_test.sh's (120..219);
+  # run_sim.sh claims it (lib.sh claim_domain) and fails if another run holds it.
+  local domain i
+  for i in $(seq 12); do
+    domain=$(( 220 + RANDOM % 12 ))
+    [ -d "${TMPDIR:-/tmp}/slider-domains/$domain" ] || break
+  done
   local run_id
   run_id="$(basename "$suite")-$name"
   local run_dir="$suite/$run_id" env="$suite/$name.env"
@@ -480,3 +490,5 @@ for f_ in fails: print(f_)
 print("fault_test: %s" % ("PASSED" if not fails else "FAILED (%d checks)" % len(fails)))
 sys.exit(0 if not fails else 1)
 PY
+exit $?
+}

@@ -59,7 +59,9 @@ class FrontierNode {
     deltas_ = &ctx.advertise<msg::topics::FrontierClusters>();
     state_ = &ctx.advertise<msg::topics::FrontierClustersState>();
     ctx.subscribe<msg::topics::MapUpdates>([this](core::MapUpdate&& u) { onMap(u); });
-    ctx.subscribe<msg::topics::MapKeyframe>([this](core::MapUpdate&& u) { onMap(u); });
+    // map/keyframe by stamp (applyKeyframe): a restarted sliding_map numbers map/update from 1
+    // again, which applyUpdate() would ignore as stale until it passed the old numbering.
+    ctx.subscribe<msg::topics::MapKeyframe>([this](core::MapUpdate&& u) { onMap(u, true); });
     ctx.subscribe<msg::topics::Odom>([this](core::Odometry&& o) {
       if (core_->addHistoryPose(o.pose_w)) ctx_.stats().add("frontier.history_from_odom");
     });
@@ -70,8 +72,8 @@ class FrontierNode {
  private:
   // Lockstep rule (b): a scan is processed once the map update built from it (same or later
   // stamp) has been applied, so the grid holds the scan's obstacles regardless of arrival order.
-  void onMap(const core::MapUpdate& u) {
-    const auto r = replica_.applyUpdate(u);
+  void onMap(const core::MapUpdate& u, bool state_topic = false) {
+    const auto r = state_topic ? replica_.applyKeyframe(u) : replica_.applyUpdate(u);
     if (!r.ok()) ctx_.stats().add(std::string("frontier.map_") + map::toString(r.status));
     drain();
   }

@@ -51,7 +51,9 @@ class ViewpointNode {
 
     out_ = &ctx.advertise<msg::topics::ViewpointClusters>();
     ctx.subscribe<msg::topics::MapUpdates>([this](core::MapUpdate&& u) { onMap(u); });
-    ctx.subscribe<msg::topics::MapKeyframe>([this](core::MapUpdate&& u) { onMap(u); });
+    // map/keyframe by stamp (applyKeyframe): a restarted sliding_map numbers map/update from 1
+    // again, which applyUpdate() would ignore as stale until it passed the old numbering.
+    ctx.subscribe<msg::topics::MapKeyframe>([this](core::MapUpdate&& u) { onMap(u, true); });
     ctx.subscribe<msg::topics::Odom>([this](core::Odometry&& o) {
       robot_ = o.pose_w.position;
       have_robot_ = true;
@@ -72,8 +74,8 @@ class ViewpointNode {
   }
 
  private:
-  void onMap(const core::MapUpdate& u) {
-    const auto r = replica_.applyUpdate(u);
+  void onMap(const core::MapUpdate& u, bool state_topic = false) {
+    const auto r = state_topic ? replica_.applyKeyframe(u) : replica_.applyUpdate(u);
     if (!r.ok()) ctx_.stats().add(std::string("map.") + map::toString(r.status));
   }
 
