@@ -57,7 +57,9 @@ class PlannerNode {
     traj_out_ = &ctx.advertise<msg::topics::PlanningTrajectory>();
     status_out_ = &ctx.advertise<msg::topics::PlanningStatus>();
     ctx.subscribe<msg::topics::MapUpdates>([this](core::MapUpdate&& u) { onMap(u); });
-    ctx.subscribe<msg::topics::MapKeyframe>([this](core::MapUpdate&& u) { onMap(u); });
+    // map/keyframe by stamp (applyKeyframe): a restarted sliding_map numbers map/update from 1
+    // again, which applyUpdate() would ignore as stale until it passed the old numbering.
+    ctx.subscribe<msg::topics::MapKeyframe>([this](core::MapUpdate&& u) { onMap(u, true); });
     ctx.subscribe<msg::topics::Odom>([this](core::Odometry&& o) {
       if (!have_odom_) home_ = o.pose_w.position;
       odom_ = std::move(o);
@@ -86,8 +88,8 @@ class PlannerNode {
   }
 
  private:
-  void onMap(const core::MapUpdate& u) {
-    const auto r = replica_.applyUpdate(u);
+  void onMap(const core::MapUpdate& u, bool state_topic = false) {
+    const auto r = state_topic ? replica_.applyKeyframe(u) : replica_.applyUpdate(u);
     if (!r.ok()) {
       ctx_.stats().add(std::string("map.") + map::toString(r.status));
       return;
