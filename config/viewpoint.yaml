@@ -11,7 +11,7 @@ viewpoint:
     height_offsets_m: [0.0, -1.0, 1.0]         # m
     min_height_m: 0.5        # m: flight band
     max_height_m: 3.5        # m
-    max_gain_samples: 64     # voxels tested per candidate, [1, 1e6]
+    max_gain_samples: 32     # voxels tested per candidate, [1, 1e6] (64 -> 32: Can. 9.2 -> 6.4 ms mean on the recorded forest flight)
     min_gain: 1              # voxels, [1, 1e6]
     viewpoints_per_cluster: 3  # [1, 64]
   clustering:

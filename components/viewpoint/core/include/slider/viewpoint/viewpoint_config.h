@@ -27,7 +27,7 @@ struct ViewpointConfig {
   double max_height_m = 3.5;            // m, > min_height_m
 
   // --- ranking ----------------------------------------------------------------------------
-  std::size_t max_gain_samples = 64;    // voxels tested per candidate (stride sample), [1, 1e6]
+  std::size_t max_gain_samples = 32;    // voxels tested per candidate (stride sample), [1, 1e6]
   std::uint32_t min_gain = 1;           // fewer visible voxels: candidate rejected, [1, 1e6]
   std::size_t viewpoints_per_cluster = 3;  // best few kept per FC, [1, 64]
 
