@@ -28,8 +28,13 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -d "$flights" ] || die "no flights directory $flights (record first: scripts/record_flights.sh)"
-if [ -z "$worlds" ]; then
-  for d in "$flights"/*/; do [ -f "$d/clusters.fcrec" ] && worlds="${worlds:+$worlds,}$(basename "$d")"; done
+if [ -z "$worlds" ]; then  # every recorded flight, the paper's worlds first in the paper's order
+  for w in forest garage campus; do [ -f "$flights/$w/clusters.fcrec" ] && worlds="${worlds:+$worlds,}$w"; done
+  for d in "$flights"/*/; do
+    w=$(basename "$d")
+    case ",forest,garage,campus," in *",$w,"*) continue ;; esac
+    [ -f "$d/clusters.fcrec" ] && worlds="${worlds:+$worlds,}$w"
+  done
 fi
 [ -n "$worlds" ] || die "no recorded flight in $flights"
 IFS=, read -r -a list <<<"$worlds"
