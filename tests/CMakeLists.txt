@@ -21,3 +21,11 @@ if(TARGET frontier_core AND TARGET viewpoint_core AND TARGET topology_core)
     DEPS frontier_core viewpoint_core topology_core slider::map TIMEOUT 60)
   target_include_directories(flight_fixture_test PRIVATE ${CMAKE_SOURCE_DIR}/components/topology/bench)
 endif()
+
+# slider_record as a real process: what it writes equals what was published; bad paths exit 2.
+if(TARGET slider_record)
+  slider_add_test(NAME record_node_test LABEL component SOURCES component/record_node_test.cpp
+    DEPS slider_test_support frontier_core viewpoint_core TIMEOUT 60)
+  target_include_directories(record_node_test PRIVATE ${CMAKE_SOURCE_DIR}/components/topology/bench)
+  add_dependencies(record_node_test slider_record)
+endif()

@@ -1,0 +1,158 @@
+// slider_record as a real process on a private DDS domain: fed odom, map/update, lidar/points
+// and frontier/clusters samples, stopped by a mission END, its three files must hold exactly
+// what was published (read back with the benches' readers); a bad output path must end it at
+// start with one line and exit code 2.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <variant>
+
+#include "bus.h"
+#include "map_odom_log.h"
+#include "process.h"
+#include "slider/frontier/scan_log.h"
+#include "slider/viewpoint/delta_recording.h"
+
+using namespace slider;
+using namespace slider::test;
+using namespace std::chrono_literals;
+namespace topics = slider::msg::topics;
+
+namespace {
+
+core::FrontierCluster cluster(std::uint32_t id, float x) {
+  core::FrontierCluster c;
+  c.id = id;
+  c.centroid_w = core::Vec3(x, 0.5, 1.0);
+  c.normal_w = core::Vec3::UnitX();
+  c.voxels_w = {x, 0.4f, 1.0f, x, 0.6f, 1.0f};
+  c.normals_w = {1, 0, 0, 1, 0, 0};
+  c.box_w.extend(core::Vec3(x, 0.4, 1.0));
+  c.box_w.extend(core::Vec3(x, 0.6, 1.0));
+  return c;
+}
+
+core::MapUpdate mapUpdate(std::uint32_t seq, bool keyframe, std::vector<std::int32_t> added) {
+  core::MapUpdate u;
+  u.stamp_ns = 100'000'000 * static_cast<core::TimeNs>(seq);
+  u.seq = seq;
+  u.keyframe = keyframe;
+  u.resolution_m = 0.1;
+  u.window_size_i = core::Vec3i(11, 11, 11);
+  u.window_center_i = core::Vec3i(0, 0, 0);
+  u.inflation_radius_m = 0.2;
+  u.occupied_added = std::move(added);
+  return u;
+}
+
+TEST(RecordNode, WritesWhatWasPublishedAndStopsOnMissionEnd) {
+  const std::uint32_t domain = randomDomain();
+  Bus bus(domain);
+  auto& odom_w = bus.writer<topics::Odom>();
+  auto& map_w = bus.writer<topics::MapUpdates>();
+  auto& scan_w = bus.writer<topics::LidarPoints>();
+  auto& fc_w = bus.writer<topics::FrontierClusters>();
+  auto& cmd_w = bus.writer<topics::MissionCommands>();
+  auto& stats = bus.collect<topics::DiagStats>();
+  const std::string dir = tempDir("record_node_test");
+  const std::string out = dir + "/flight";
+  Process p = Process::spawn({"slider_record", "--domain", std::to_string(domain), "--out", out, "--scene", "unit"}, ddsEnv(domain),
+                             dir + "/record.log");
+  ASSERT_TRUE(bus.spinUntil([&] { return !stats.empty(); }, 10s)) << readFile(dir + "/record.log");
+  bus.spinFor(500ms);  // readers matched
+
+  for (int k = 0; k < 3; ++k) {
+    core::Odometry o;
+    o.stamp_ns = 100'000'000 * k;
+    o.seq = static_cast<std::uint32_t>(k);
+    o.pose_w.position = core::Vec3(1.0 + k, 2.0, 1.5);
+    o.velocity_w = core::Vec3(1.0, 0.0, 0.0);
+    odom_w.write(o);
+    bus.spinFor(50ms);
+  }
+  map_w.write(mapUpdate(1, true, {1, 2, 3}));
+  map_w.write(mapUpdate(2, false, {2, 2, 2, -1, 0, 4}));
+  bus.spinFor(200ms);
+  core::LidarScan s;
+  s.stamp_ns = 250'000'000;
+  s.seq = 7;
+  s.max_range_m = 13.0f;
+  s.sensor_pose_w.position = core::Vec3(3.0, 2.0, 1.6);
+  s.xyz_w = {4.0f, 2.0f, 1.0f, 4.5f, 2.5f, 1.2f};
+  scan_w.write(s);
+  core::FrontierClusterDelta d1;
+  d1.stamp_ns = 250'000'000;
+  d1.seq = 1;
+  d1.version = 1;
+  d1.changed = {cluster(5, 4.0f), cluster(6, 5.0f)};
+  d1.total_clusters = 2;
+  fc_w.write(d1);
+  core::FrontierClusterDelta d2 = d1;
+  d2.seq = 2;
+  d2.version = 2;
+  d2.changed = {cluster(6, 5.5f)};
+  d2.removed = {5};
+  d2.total_clusters = 1;
+  fc_w.write(d2);
+  bus.spinFor(500ms);
+
+  core::MissionCommand end;
+  end.command = core::MissionCommandKind::kEnd;
+  end.issuer = "record_node_test";
+  end.reason = "test over";
+  cmd_w.write(end);
+  int rc = -1;
+  ASSERT_TRUE(bus.spinUntil([&] { return (rc = p.wait(0ms)) != -1; }, 10s)) << readFile(dir + "/record.log");
+  EXPECT_EQ(rc, 0) << readFile(dir + "/record.log");
+
+  // scans.slscan: the scan with the odom pose received before it.
+  frontier::ScanLogReader scans(out + "/scans.slscan");
+  frontier::ScanRecord rec;
+  ASSERT_TRUE(scans.next(rec));
+  EXPECT_EQ(rec.scan.stamp_ns, s.stamp_ns);  // (seq is stamped by the DDS writer per topic)
+  EXPECT_EQ(rec.scan.xyz_w, s.xyz_w);
+  EXPECT_NEAR((rec.body_pose_w.position - core::Vec3(3.0, 2.0, 1.5)).norm(), 0.0, 1e-9);
+  EXPECT_FALSE(scans.next(rec));
+
+  // map_odom.slmo: 3 odometry samples and both map updates, unchanged.
+  bench::MapOdomLogReader log(out + "/map_odom.slmo");
+  bench::MapOdomLogReader::Record r;
+  std::vector<core::MapUpdate> maps;
+  std::vector<core::Odometry> odoms;
+  while (log.next(r)) {
+    if (auto* u = std::get_if<core::MapUpdate>(&r)) maps.push_back(*u);
+    else odoms.push_back(std::get<core::Odometry>(r));
+  }
+  ASSERT_EQ(odoms.size(), 3u);
+  EXPECT_NEAR(odoms[2].pose_w.position.x(), 3.0, 1e-12);
+  EXPECT_NEAR(odoms[2].velocity_w.x(), 1.0, 1e-12);
+  ASSERT_EQ(maps.size(), 2u);
+  EXPECT_TRUE(maps[0].keyframe);
+  EXPECT_EQ(maps[1].occupied_added, (std::vector<std::int32_t>{2, 2, 2, -1, 0, 4}));
+  EXPECT_EQ(maps[1].window_size_i, core::Vec3i(11, 11, 11));
+
+  // clusters.fcrec: both deltas, with the odom position at each.
+  const viewpoint::DeltaRecording fcs = viewpoint::loadRecording(out + "/clusters.fcrec");
+  EXPECT_EQ(fcs.scene, "unit");
+  ASSERT_EQ(fcs.steps.size(), 2u);
+  d1.seq = fcs.steps[0].delta.seq;  // stamped by the DDS writer
+  d2.seq = fcs.steps[1].delta.seq;
+  EXPECT_TRUE(fcs.steps[0].delta == d1);
+  EXPECT_TRUE(fcs.steps[1].delta == d2);
+  EXPECT_EQ(fcs.steps[1].delta.removed, (std::vector<std::uint32_t>{5}));
+  EXPECT_NEAR((fcs.steps[1].robot_w - core::Vec3(3.0, 2.0, 1.5)).norm(), 0.0, 1e-9);
+}
+
+TEST(RecordNode, BadOutputPathExitsTwoWithOneLine) {
+  const std::uint32_t domain = randomDomain();
+  const std::string dir = tempDir("record_node_test_bad");
+  const std::string file = dir + "/not_a_dir";
+  { std::ofstream(file) << "x"; }
+  Process p = Process::spawn({"slider_record", "--domain", std::to_string(domain), "--out", file + "/sub"}, ddsEnv(domain),
+                             dir + "/record.log");
+  EXPECT_EQ(p.wait(20s), 2);
+  const std::string log = readFile(dir + "/record.log");
+  EXPECT_NE(log.find("slider_record: error: cannot create output directory '" + file + "/sub'"), std::string::npos) << log;
+}
+
+}  // namespace
