@@ -25,13 +25,13 @@ struct TargetSelectorConfig {
   SelectionMode mode = SelectionMode::kTour;
   double v_max = 5.0;                  // m/s, (0, 20]: path length / v_max is the travel time
   double yaw_rate_max = 1.5;           // rad/s, (0, 10]: yaw time = |dyaw| / yaw_rate_max
-  double w_yaw = 1.0;                  // weight of the yaw time, [0, 10]; cost = max(travel, w_yaw * yaw time)
-  double w_direction = 0.5;            // s per rad of heading change vs. the current velocity, [0, 10]
+  double w_yaw = 0.0;                  // weight of the yaw time, [0, 10]; cost = max(travel, w_yaw * yaw time); 0: omnidirectional sensors, yaw does not matter
+  double w_direction = 1.5;            // s per rad of heading change vs. the current velocity, [0, 10]
   double min_speed_for_direction = 0.3;// m/s, [0, 10]: below it no direction penalty
   double no_path_factor = 3.0;         // no graph path: Euclidean distance times this, [1, 100]
   double hysteresis_ratio = 0.8;       // switch goal only if new cost < ratio * keep cost, (0, 1]
   double goal_reached_dist_m = 0.6;    // m, (0, 10]
-  double goal_reached_yaw_rad = 0.4;   // rad, (0, pi]
+  double goal_reached_yaw_rad = M_PI;  // rad, (0, pi]
   AtspConfig atsp;                     // solver for the VC tour and the in-VC order
   void validate() const;
 };
