@@ -155,4 +155,61 @@ TEST(RecordNode, BadOutputPathExitsTwoWithOneLine) {
   EXPECT_NE(log.find("slider_record: error: cannot create output directory '" + file + "/sub'"), std::string::npos) << log;
 }
 
+
+// A recorder that joins late starts from the transient-local full state, then the deltas newer
+// than it.
+TEST(RecordNode, LateJoinStartsFromTheFullState) {
+  const std::uint32_t domain = randomDomain();
+  Bus bus(domain);
+  auto& state_w = bus.writer<topics::FrontierClustersState>();
+  auto& odom_w = bus.writer<topics::Odom>();
+  auto& fc_w = bus.writer<topics::FrontierClusters>();
+  auto& cmd_w = bus.writer<topics::MissionCommands>();
+  auto& stats = bus.collect<topics::DiagStats>();
+  core::FrontierClusterDelta state;
+  state.stamp_ns = 1'000'000'000;
+  state.version = 3;
+  state.full_state = true;
+  state.changed = {cluster(1, 1.0f), cluster(2, 2.0f)};
+  state.total_clusters = 2;
+  state_w.write(state);
+  const std::string dir = tempDir("record_node_test_late");
+  Process p = Process::spawn({"slider_record", "--domain", std::to_string(domain), "--out", dir + "/f", "--no-scans"}, ddsEnv(domain),
+                             dir + "/record.log");
+  ASSERT_TRUE(bus.spinUntil([&] { return !stats.empty(); }, 10s)) << readFile(dir + "/record.log");
+  bus.spinFor(500ms);
+  core::FrontierClusterDelta old = state, next = state;
+  old.full_state = false;
+  old.changed = {cluster(1, 1.5f)};  // version 3: already in the full state, not recorded
+  next.full_state = false;
+  next.stamp_ns = 1'100'000'000;
+  next.version = 4;
+  next.changed = {cluster(2, 2.5f)};
+  next.removed = {1};
+  next.total_clusters = 1;
+  fc_w.write(old);
+  fc_w.write(next);
+  bus.spinFor(300ms);
+  core::Odometry o;  // the first odometry: the waiting steps take its position
+  o.stamp_ns = 1'200'000'000;
+  o.pose_w.position = core::Vec3(7.0, 8.0, 2.0);
+  odom_w.write(o);
+  bus.spinFor(500ms);
+  core::MissionCommand end;
+  end.command = core::MissionCommandKind::kEnd;
+  end.issuer = "record_node_test";
+  cmd_w.write(end);
+  EXPECT_EQ(p.wait(10s), 0) << readFile(dir + "/record.log");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/f/scans.slscan"));
+  const viewpoint::DeltaRecording fcs = viewpoint::loadRecording(dir + "/f/clusters.fcrec");
+  ASSERT_EQ(fcs.steps.size(), 2u);
+  EXPECT_TRUE(fcs.steps[0].delta.full_state);
+  EXPECT_EQ(fcs.steps[0].delta.version, 3u);
+  EXPECT_EQ(fcs.steps[0].delta.changed.size(), 2u);
+  EXPECT_EQ(fcs.steps[1].delta.version, 4u);
+  EXPECT_EQ(fcs.steps[1].delta.removed, (std::vector<std::uint32_t>{1}));
+  EXPECT_NEAR((fcs.steps[0].robot_w - core::Vec3(7.0, 8.0, 2.0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((fcs.steps[1].robot_w - core::Vec3(7.0, 8.0, 2.0)).norm(), 0.0, 1e-9);
+}
+
 }  // namespace

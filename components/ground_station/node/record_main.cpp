@@ -10,7 +10,8 @@
 //                   (slider/frontier/scan_log.h)
 //   clusters.fcrec  frontier/clusters deltas + the odom position at each delta
 //                   (slider/viewpoint/delta_recording.h, text; a frontier/clusters_state
-//                   sample that arrives before the first delta becomes the first step)
+//                   sample that arrives before the first delta becomes the first step;
+//                   steps before the first odometry wait for it and take its position)
 //   map_odom.slmo   map/update samples + every odom sample (components/topology/bench/map_odom_log.h)
 // The planner bench rebuilds viewpoint/clusters and topology/graph by replaying
 // clusters.fcrec + map_odom.slmo through the viewpoint and topology cores, so they are not
@@ -29,6 +30,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "map_odom_log.h"
 #include "slider/frontier/scan_log.h"
@@ -104,6 +106,7 @@ class Recorder {
       guard("map_odom.slmo", [&] { map_odom_->write(o); });
       odom_ = o;
       ctx_.stats().add("record.odom");
+      flushWaiting();
     });
     ctx.subscribe<t::MapUpdates>([this](core::MapUpdate&& u) {
       guard("map_odom.slmo", [&] { map_odom_->write(u); });
@@ -141,13 +144,26 @@ class Recorder {
   }
 
  private:
+  // The text format holds no NaN: steps before the first odometry wait for it and get its
+  // position (in lockstep the first odometry always comes first).
   void appendStep(core::FrontierClusterDelta&& d) {
     viewpoint::RecordedStep step;
-    step.robot_w = odom_ ? odom_->pose_w.position : core::Vec3::Constant(std::nan(""));
     version_ = d.version;
     have_version_ = true;
     step.delta = std::move(d);
+    if (!odom_) {
+      waiting_.push_back(std::move(step));
+      return;
+    }
+    step.robot_w = odom_->pose_w.position;
     guard("clusters.fcrec", [&] { clusters_->append(step); });
+  }
+  void flushWaiting() {
+    for (auto& step : waiting_) {
+      step.robot_w = odom_->pose_w.position;
+      guard("clusters.fcrec", [&] { clusters_->append(step); });
+    }
+    waiting_.clear();
   }
 
   template <class Fn>
@@ -165,6 +181,8 @@ class Recorder {
   void finish() {
     if (finished_) return;
     finished_ = true;
+    if (!waiting_.empty())
+      slider::log::warn("{} frontier-cluster step(s) not recorded: no odometry arrived (robot position unknown)", waiting_.size());
     guard("clusters.fcrec", [&] { clusters_->close(); });
     guard("map_odom.slmo", [&] { map_odom_->close(); });
     if (scans_) guard("scans.slscan", [&] { scans_->close(); });
@@ -177,6 +195,7 @@ class Recorder {
   std::optional<DeltaRecordingStream> clusters_;
   std::optional<bench::MapOdomLogWriter> map_odom_;
   std::optional<core::Odometry> odom_;
+  std::vector<viewpoint::RecordedStep> waiting_;
   std::uint64_t version_ = 0;
   bool have_version_ = false, failed_ = false, finished_ = false;
 };
