@@ -5,11 +5,15 @@
 #
 #   scripts/fault_test.sh [--components "sliding_map frontier viewpoint topology planner"]
 #       [--world forest] [--seed N] [--time-limit S] [--kill-at S] [--no-baseline] [--no-late-gs]
-#       [--bin DIR] [--out DIR] [--recovery-timeout S]
+#       [--bin DIR] [--config-dir DIR] [--out DIR] [--recovery-timeout S]
 #   scripts/fault_test.sh --analyze <out>/fault-<date>-...   # re-run the checks on a finished suite
 #
 #   --time-limit S   mission time limit of every run (sim seconds, default 180)
 #   --kill-at S      kill when the simulator's clock reaches S sim seconds (default 40)
+#   --late-at S      start the late ground station at S sim seconds (default: --kill-at)
+#   --components ""  no kill run: only the baseline with the late ground station
+#   --config-dir DIR configs for every run (default: a copy of config/ taken at the start, in
+#                    the suite directory, so that edits during the suite do not change it)
 #   --bin DIR        binaries (default build/release/bin); slider_echo must print pid= and
 #                    state= on diag/stats lines, the ground station must write
 #                    health.supervisor in report.json (both since commit 0c5a327)
@@ -40,8 +44,8 @@ set -uo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 
 components="sliding_map frontier viewpoint topology planner"
-world=forest seed=1 time_limit=180 kill_at=40 baseline=1 late_gs=1 bin="$ROOT/build/release/bin"
-out="$ROOT/runs" rec_timeout=300 analyze=""
+world=forest seed=1 time_limit=180 kill_at=40 late_at="" baseline=1 late_gs=1 bin="$ROOT/build/release/bin"
+out="$ROOT/runs" rec_timeout=300 analyze="" config_dir=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --components) components=$2; shift 2 ;;
@@ -49,10 +53,12 @@ while [ $# -gt 0 ]; do
     --seed) seed=$2; shift 2 ;;
     --time-limit) time_limit=$2; shift 2 ;;
     --kill-at) kill_at=$2; shift 2 ;;
+    --late-at) late_at=$2; shift 2 ;;
     --no-baseline) baseline=0; late_gs=0; shift ;;
     --no-late-gs) late_gs=0; shift ;;
     --bin) bin=$(cd "$2" && pwd) || exit 2; shift 2 ;;
     --out) out=$2; shift 2 ;;
+    --config-dir) config_dir=$(cd "$2" && pwd) || exit 2; shift 2 ;;
     --recovery-timeout) rec_timeout=$2; shift 2 ;;
     --analyze) analyze=$2; shift 2 ;;
     -h|--help) sed -n '2,33p' "$0"; exit 0 ;;
@@ -65,8 +71,7 @@ done
 for b in slider_sim slider_echo slider_ground_station; do
   [ -x "$bin/$b" ] || { echo "fault_test: no $bin/$b (build first or pass --bin)" >&2; exit 2; }
 done
-export SLIDER_BIN_DIR=$bin SLIDER_CONFIG_DIR="$ROOT/config"
-export CYCLONEDDS_URI="file://$ROOT/config/dds/loopback.xml"   # as run_sim.sh --dds loopback
+export SLIDER_BIN_DIR=$bin
 
 if [ -n "$analyze" ]; then
   suite=$(cd "$analyze" && pwd) || exit 2
@@ -78,7 +83,12 @@ if [ -n "$analyze" ]; then
 else
 suite="$out/fault-$(date +%Y%m%d-%H%M%S)-$world-s$seed"
 mkdir -p "$suite" || exit 2
-echo "fault_test: world=$world seed=$seed time limit ${time_limit}s kill at ${kill_at}s, bin $bin -> $suite"
+# Every run of a suite reads the same configuration: a snapshot of config/ taken now (the
+# repository's files may change while the suite runs), unless --config-dir is given.
+if [ -z "$config_dir" ]; then cp -r "$ROOT/config" "$suite/config" || exit 2; config_dir="$suite/config"; fi
+export SLIDER_CONFIG_DIR=$config_dir
+export CYCLONEDDS_URI="file://$config_dir/dds/loopback.xml"   # as run_sim.sh --dds loopback
+echo "fault_test: world=$world seed=$seed time limit ${time_limit}s kill at ${kill_at}s, bin $bin, config $SLIDER_CONFIG_DIR -> $suite"
 
 PGIDS=()   # process groups started here (setsid), stopped by id on exit
 cleanup() {
@@ -190,6 +200,12 @@ run_mission() {
     fi
   fi
 
+  if [ "$name" = baseline ] && [ $late_gs -eq 1 ] && [ -n "$late_at" ]; then
+    while kill -0 "$sim_pg" 2>/dev/null; do
+      st=$(sim_time "$echo_log"); [ -n "$st" ] && ge "$st" "$late_at" && break
+      sleep 0.5
+    done
+  fi
   if [ "$name" = baseline ] && [ $late_gs -eq 1 ] && kill -0 "$sim_pg" 2>/dev/null; then
     late_ground_station "$domain" "$run_dir" "$echo_log" "$env"
   fi
@@ -223,7 +239,7 @@ late_ground_station() {
   t0=$(now); s0=$(sim_time "$echo_log")
   echo "fault_test: [baseline] late ground station at sim ${s0}s"
   start_bg "$log" env SLIDER_DOMAIN="$domain" "$bin/slider_ground_station" --clock sim --domain "$domain" \
-    --config "$ROOT/config/ground_station.yaml" --set "ground_station.run_dir=$late_dir/late" \
+    --config "$SLIDER_CONFIG_DIR/ground_station.yaml" --set "ground_station.run_dir=$late_dir/late" \
     --set ground_station.mission.auto_start=false --set ground_station.status_period_s=1 \
     --set ground_station.report.plots=false --set ground_station.run_label=late
   local gs=$LAST_PID
@@ -396,7 +412,7 @@ for name in names:
     else:
         check(not restart_lines, "baseline had restarts: %s" % restart_lines)
         if e.get("late_t0") and rep:
-            lt0 = float(e["late_t0"])
+            lt0 = float(e["late_t0"]); r["late_joined_sim_s"] = e.get("late_sim0")
             log = open(os.path.join(e["run_dir"], "late_gs.log"), errors="replace").read().replace("\r", "\n")
             status = [l for l in log.split("\n") if l.startswith("[")]
             m = None
@@ -453,7 +469,7 @@ cols = ["component", "result", "killed_at_sim_s", "respawn_wall_s", "first_stats
         "collisions", "velocity_violations", "acceleration_violations", "distance_after_kill_m", "coverage_at_kill", "coverage_end",
         "targets_at_kill", "targets_end", "targets_total", "baseline_coverage_end", "baseline_targets_end", "mission_time_s",
         "distance_m", "state_measure", "state_before_kill", "state_10s_after", "baseline_state_10s_after", "late_gs_targets", "truth_targets_at_join", "late_gs_coverage_pct", "truth_coverage_pct_at_join",
-        "late_gs_frontiers", "frontier_total_at_stop", "late_planner_status", "end_reason", "reasons", "run_dir"]
+        "late_joined_sim_s", "late_gs_frontiers", "frontier_total_at_stop", "late_planner_status", "end_reason", "reasons", "run_dir"]
 with open(os.path.join(suite, "summary.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=cols, extrasaction="ignore")
     w.writeheader()
@@ -480,9 +496,9 @@ for r in rows.values():
         print("| %s | %s | %s | %s | %s |" % (r["component"], r["state_measure"], g(r, "state_before_kill"), g(r, "state_10s_after"),
                                          g(r, "baseline_state_10s_after")))
 if base and base.get("late_gs_targets"):
-    print("\nlate ground station (joined at the baseline's kill time): targets %s (truth %s), coverage %s%% (truth %s%%), "
+    print("\nlate ground station (joined at sim %ss): targets %s (truth %s), coverage %s%% (truth %s%%), "
           "frontier clusters %s (frontier reports %s), late planning/status reader: %s" % (
-          g(base, "late_gs_targets"), g(base, "truth_targets_at_join"), g(base, "late_gs_coverage_pct"),
+          g(base, "late_joined_sim_s"), g(base, "late_gs_targets"), g(base, "truth_targets_at_join"), g(base, "late_gs_coverage_pct"),
           g(base, "truth_coverage_pct_at_join"), g(base, "late_gs_frontiers"), g(base, "frontier_total_at_stop"),
           g(base, "late_planner_status")))
 print("\nsummary: %s/summary.json, summary.csv" % suite)
