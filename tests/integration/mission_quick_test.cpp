@@ -54,18 +54,6 @@ void expectSafeAndHealthy(const MissionRun& m) {
   EXPECT_EQ(m.report["table2"]["targets_total"], 16);
 }
 
-// Default-suite version: a bounded slice of the forest mission (200 s of sim time, about
-// two minutes here). Every component must stay up, the vehicle must fly and find targets,
-// never collide, never exceed the limits, and the run report must be complete.
-TEST(MissionQuick, ForestLockstepSliceFliesSafelyAndFindsTargets) {
-  const MissionRun m = runMission({"--seed", "1", "--time-limit", "200"}, std::chrono::seconds(900));
-  expectSafeAndHealthy(m);
-  if (!m.report.is_object()) return;
-  EXPECT_GT(m.report["table2"]["flight_distance_m"].get<double>(), 100.0);
-  EXPECT_GE(m.report["table2"]["targets_found_geometric"].get<int>(), 1);
-  EXPECT_GT(m.report["table4"]["frontier_detect_count"].get<int>(), 1000);
-}
-
 // Lockstep is deterministic: the same seed and config give the same flight, sample for
 // sample (positions in the report are the odometry the ground station logged at 10 Hz of
 // sim time), whatever the scheduling of the processes.
@@ -88,11 +76,11 @@ TEST(MissionQuick, LockstepTwiceWithOneSeedGivesTheSameTrajectory) {
   EXPECT_GT(moved, 10.0) << "the vehicle barely moved: the comparison proves little";
 }
 
-// Issue 10's --quick outcome: the mission ends with every target found. Long (a whole
-// forest search): runs when SLIDER_FULL_MISSION=1 (scripts/bench_paper.sh --quick runs
-// the same mission through the benchmark path).
+// Issue 10's --quick outcome, in the default suite: the forest mission (seed 1) ends with
+// every target found, without a collision or a limit violation, every component up, and
+// the report complete. Lockstep makes it the same flight on every machine (577 s of sim
+// time to the 16th target when this was written; about ten minutes here).
 TEST(MissionQuick, ForestLockstepFindsEveryTarget) {
-  if (!std::getenv("SLIDER_FULL_MISSION")) GTEST_SKIP() << "set SLIDER_FULL_MISSION=1 to fly the whole forest mission";
   const MissionRun m = runMission({"--seed", "1", "--time-limit", "1500", "--set",
                                    "ground_station.mission.end_on_all_targets_found=true"},
                                   std::chrono::seconds(3000));
@@ -100,6 +88,7 @@ TEST(MissionQuick, ForestLockstepFindsEveryTarget) {
   if (!m.report.is_object()) return;
   EXPECT_EQ(m.report["table2"]["targets_found_geometric"], m.report["table2"]["targets_total"]);
   EXPECT_EQ(m.report["mission"]["end_reason"].get<std::string>().find("time limit"), std::string::npos);
+  EXPECT_GT(m.report["table4"]["frontier_detect_count"].get<int>(), 1000);
 }
 
 }  // namespace
