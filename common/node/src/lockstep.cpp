@@ -13,6 +13,23 @@ void LockstepCoordinator::onAck(const core::LockstepAck& ack) {
   if (std::find(participants_.begin(), participants_.end(), ack.component) == participants_.end())
     participants_.push_back(ack.component);  // a dropped participant is back (restarted)
   auto& s = seen_[ack.component];
+  bool restarted = false;
+  if (!s.joined) {
+    auto d = std::find(dropped_.begin(), dropped_.end(), ack.component);
+    if (d != dropped_.end()) {
+      dropped_.erase(d);
+      restarted = true;  // back after a drop
+    }
+  } else {
+    // A new process under the same name (restarted before it was dropped): its counts start over.
+    for (const auto& t : ack.taken)
+      for (const auto& o : s.ack.taken)
+        if (o.topic == t.topic && t.last_seq < o.last_seq) restarted = true;
+  }
+  if (restarted) {
+    s.rejoined = true;
+    s.floor_pending = true;
+  }
   s.joined = true;
   s.ack = ack;
 }
@@ -20,13 +37,14 @@ void LockstepCoordinator::onAck(const core::LockstepAck& ack) {
 void LockstepCoordinator::drop(const std::string& participant) {
   participants_.erase(std::remove(participants_.begin(), participants_.end(), participant), participants_.end());
   seen_.erase(participant);
+  if (std::find(dropped_.begin(), dropped_.end(), participant) == dropped_.end()) dropped_.push_back(participant);
 }
 
 std::vector<std::string> LockstepCoordinator::laggards(std::uint64_t min_step, const dds::TopicSeqs& own) const {
   std::vector<std::string> out;
   for (const auto& p : participants_) {
     LockstepCoordinator single({p});
-    if (auto it = seen_.find(p); it != seen_.end()) single.onAck(it->second.ack);
+    if (auto it = seen_.find(p); it != seen_.end()) single.seen_[p] = it->second;
     // Seqs written by everyone else count for this participant's readers.
     dds::TopicSeqs others = own;
     others.taken.clear();
@@ -69,17 +87,30 @@ bool LockstepCoordinator::quiescent(std::uint64_t min_step, const dds::TopicSeqs
       return missing(p + " (acked step " + std::to_string(it->second.ack.step) + " < " + std::to_string(min_step) + ")");
     for (const auto& w : it->second.ack.written) written[w.topic] = w.last_seq;
   }
-  auto check = [&](const std::string& who, const std::string& topic, std::uint32_t taken) {
+  for (const auto& p : participants_) {
+    Seen& s = seen_.at(p);
+    if (s.floor_pending) {
+      s.floor = written;
+      s.floor_pending = false;
+    }
+  }
+  auto check = [&](const std::string& who, const std::string& topic, std::uint32_t taken, const Seen* s) {
     auto w = written.find(topic);
     if (w == written.end() || w->second == taken) return true;
+    if (s != nullptr && s->rejoined && taken == 0) {
+      auto f = s->floor.find(topic);
+      if (f != s->floor.end() && f->second == w->second) return true;  // nothing new since it rejoined
+    }
     if (waiting_for) *waiting_for = who + " to take " + topic + " #" + std::to_string(w->second) + " (has #" + std::to_string(taken) + ")";
     return false;
   };
   for (const auto& [topic, taken] : own.taken)
-    if (!check("simulator", topic, taken)) return false;
-  for (const auto& p : participants_)
-    for (const auto& t : seen_.at(p).ack.taken)
-      if (!check(p, t.topic, t.last_seq)) return false;
+    if (!check("simulator", topic, taken, nullptr)) return false;
+  for (const auto& p : participants_) {
+    const Seen& s = seen_.at(p);
+    for (const auto& t : s.ack.taken)
+      if (!check(p, t.topic, t.last_seq, &s)) return false;
+  }
   return true;
 }
 

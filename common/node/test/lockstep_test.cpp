@@ -125,3 +125,49 @@ TEST(Lockstep, ReleasedIsTheLastWrittenSeqPerTopic) {
 
 }  // namespace
 }  // namespace slider::node
+
+namespace slider::node {
+namespace {
+
+// A participant restarted mid-run cannot take the volatile samples written before it came
+// back; it must not stall the simulation for them, but must take every new one.
+TEST(Lockstep, RestartedParticipantIsNotWaitedForOnSamplesWrittenBeforeItCameBack) {
+  LockstepCoordinator co({"sliding_map"});
+  dds::TopicSeqs sim;
+  sim.written["lidar/points"] = 413;
+  co.onAck({"sliding_map", 50, {{"map/update", 413}}, {{"lidar/points", 413}}});
+  EXPECT_TRUE(co.quiescent(50, sim));
+  // Killed and restarted before the simulator dropped it: counts start over.
+  co.onAck({"sliding_map", 50, {}, {{"lidar/points", 0}}});
+  std::string why;
+  EXPECT_TRUE(co.quiescent(50, sim, &why)) << why;
+  sim.written["lidar/points"] = 414;  // a new scan: this one must be taken
+  EXPECT_FALSE(co.quiescent(50, sim, &why));
+  EXPECT_NE(why.find("sliding_map to take lidar/points #414"), std::string::npos) << why;
+  co.onAck({"sliding_map", 51, {{"map/update", 1}}, {{"lidar/points", 414}}});
+  EXPECT_TRUE(co.quiescent(51, sim));
+}
+
+TEST(Lockstep, DroppedParticipantRejoinsWithAFloorButAFreshStartWaits) {
+  {
+    LockstepCoordinator co({"frontier"});
+    dds::TopicSeqs sim;
+    sim.written["lidar/points"] = 20;
+    co.onAck({"frontier", 9, {}, {{"lidar/points", 20}}});
+    co.drop("frontier");
+    co.onAck({"frontier", 9, {}, {{"lidar/points", 0}}});  // the restarted process
+    EXPECT_TRUE(co.quiescent(9, sim));
+    EXPECT_TRUE(co.laggards(9, sim).empty());
+  }
+  {
+    // Initial join: a participant that has not taken the first scan yet is waited for.
+    LockstepCoordinator co({"frontier"});
+    dds::TopicSeqs sim;
+    co.onAck({"frontier", 0, {}, {{"lidar/points", 0}}});
+    sim.written["lidar/points"] = 1;
+    EXPECT_FALSE(co.quiescent(0, sim));
+  }
+}
+
+}  // namespace
+}  // namespace slider::node

@@ -49,10 +49,18 @@ class LockstepCoordinator {
   struct Seen {
     bool joined = false;
     core::LockstepAck ack;
+    // A participant re-admitted after a drop (restarted) cannot take volatile samples written
+    // before it came back: the written seqs when it rejoined (captured by the next
+    // quiescence check) are its floor; a topic it never took is not waited for until a new
+    // sample is written. Initial joins have no floor (start-up stays deterministic).
+    bool rejoined = false;
+    bool floor_pending = false;
+    std::map<std::string, std::uint32_t> floor;
   };
   std::vector<std::string> participants_;
   std::vector<std::string> expected_;
-  std::map<std::string, Seen> seen_;
+  mutable std::map<std::string, Seen> seen_;  // mutable: floors are captured lazily in quiescent()
+  std::vector<std::string> dropped_;
 };
 
 // Holds the samples a participant has taken until the tick that releases them (see above).
