@@ -82,6 +82,75 @@ slider::bench::SceneSpec specFor(const std::string& name) {
   return s;
 }
 
+// Per-update figures shared by the synthetic and the replayed runs: Can. (IVC, and the
+// re-clustering on the same input), Topo., and the counters of both cores.
+struct Tally {
+  std::vector<double> t_ivc, t_re, t_topo, t_ivc_late, t_re_late, w_ivc, w_re, w_topo;
+  std::size_t fc_added = 0, fc_removed = 0, fc_changed = 0, vps = 0, unreachable = 0, max_live = 0, max_vcs = 0;
+  std::size_t astar = 0, expansions = 0, straight = 0, checked = 0, pruned = 0, repaired = 0;
+
+  void viewpoints(const slider::viewpoint::ViewpointUpdateStats& si, const Stamp& t0, const Stamp& t1) {
+    t_ivc.push_back(ms(t0, t1));
+    w_ivc.push_back(wallMs(t0, t1));
+    fc_added += si.clusters_added;
+    fc_removed += si.clusters_removed;
+    fc_changed += si.clusters_changed;
+    vps += si.viewpoints_generated;
+    unreachable = si.unreachable_clusters;
+    max_live = std::max(max_live, si.live_clusters);
+    max_vcs = std::max(max_vcs, si.total_vcs);
+  }
+  void recluster(const Stamp& t0, const Stamp& t1) {
+    t_re.push_back(ms(t0, t1));
+    w_re.push_back(wallMs(t0, t1));
+  }
+  // After the Can. figures of update k of `total`: the last quarter is kept apart.
+  void lateQuarter(std::size_t k, std::size_t total, bool with_recluster) {
+    if (k < total * 3 / 4) return;
+    t_ivc_late.push_back(t_ivc.back());
+    if (with_recluster) t_re_late.push_back(t_re.back());
+  }
+  void topology(const slider::topology::TopologyStats& ts, const Stamp& t0, const Stamp& t1) {
+    t_topo.push_back(ms(t0, t1));
+    w_topo.push_back(wallMs(t0, t1));
+    astar += ts.astar_searches;
+    expansions += ts.astar_expansions;
+    straight += ts.straight_tests;
+    checked += ts.edges_checked;
+    pruned += ts.edges_pruned;
+    repaired += ts.edges_repaired;
+  }
+  void write(nlohmann::json& j, bool with_recluster, const slider::topology::TopologyCore& topo) const {
+    j["frontier_clusters_added"] = fc_added;
+    j["frontier_clusters_removed"] = fc_removed;
+    j["frontier_clusters_changed"] = fc_changed;
+    j["live_clusters_max"] = max_live;
+    j["viewpoint_clusters_max"] = max_vcs;
+    j["viewpoints_generated_ivc"] = vps;
+    j["unreachable_clusters_end"] = unreachable;
+    j["can_ivc"] = summary(t_ivc);
+    j["can_ivc_last_quarter"] = summary(t_ivc_late);
+    if (with_recluster) {
+      j["can_recluster"] = summary(t_re);
+      j["can_recluster_last_quarter"] = summary(t_re_late);
+      j["ivc_speedup_mean"] = j["can_recluster"]["mean_ms"].get<double>() / std::max(1e-9, j["can_ivc"]["mean_ms"].get<double>());
+      j["ivc_speedup_last_quarter"] = j["can_recluster_last_quarter"]["mean_ms"].get<double>() /
+                                       std::max(1e-9, j["can_ivc_last_quarter"]["mean_ms"].get<double>());
+    }
+    j["topo"] = summary(t_topo);
+    j["wall_clock"] = {{"can_ivc", summary(w_ivc)}, {"can_recluster", summary(w_re)}, {"topo", summary(w_topo)}};
+    j["topo_astar_searches"] = astar;
+    j["topo_astar_expansions"] = expansions;
+    j["topo_straight_tests"] = straight;
+    j["topo_edges_checked"] = checked;
+    j["topo_edges_pruned"] = pruned;
+    j["topo_edges_repaired"] = repaired;
+    j["topo_nodes_end"] = topo.nodeCount();
+    j["topo_edges_end"] = topo.edgeCount();
+    j["topo_components_end"] = topo.connectedComponents();
+  }
+};
+
 // Runs IVC, re-clustering and topology over the steps; `steps` come from the scene (synthetic)
 // or from a recording (replay).
 nlohmann::json run(slider::bench::SyntheticScene& scene, std::vector<slider::viewpoint::RecordedStep>* steps_in,
@@ -93,13 +162,9 @@ nlohmann::json run(slider::bench::SyntheticScene& scene, std::vector<slider::vie
   re_cfg.mode = viewpoint::ClusteringMode::kRecluster;
   viewpoint::ViewpointCore ivc(ivc_cfg), re(re_cfg);
   topology::TopologyCore topo(topo_cfg);
-  std::vector<double> t_ivc, t_re, t_topo, t_ivc_late, t_re_late, w_ivc, w_re, w_topo;
-  std::size_t fc_added = 0, fc_removed = 0, fc_changed = 0, vps = 0, unreachable = 0;
+  Tally tally;
   const std::size_t n = steps_in ? steps_in->size() : scene.path().size();
   const std::size_t total = std::min(n, max_steps);
-  std::size_t max_live = 0, max_vcs = 0;
-  topology::TopologyStats last_topo;
-  std::size_t astar = 0, expansions = 0, straight = 0, checked = 0, pruned = 0, repaired = 0;
   for (std::size_t k = 0; k < total; ++k) {
     Vec3 robot;
     core::FrontierClusterDelta delta;
@@ -115,72 +180,27 @@ nlohmann::json run(slider::bench::SyntheticScene& scene, std::vector<slider::vie
     Stamp t0;
     const auto si = ivc.update(delta, robot, scene.grid());
     Stamp t1;
-    t_ivc.push_back(ms(t0, t1));
-    w_ivc.push_back(wallMs(t0, t1));
-    fc_added += si.clusters_added;
-    fc_removed += si.clusters_removed;
-    fc_changed += si.clusters_changed;
-    vps += si.viewpoints_generated;
-    unreachable = si.unreachable_clusters;
-    max_live = std::max(max_live, si.live_clusters);
-    max_vcs = std::max(max_vcs, si.total_vcs);
+    tally.viewpoints(si, t0, t1);
     if (with_recluster) {
       t0 = Stamp{};
       (void)re.update(delta, robot, scene.grid());
       t1 = Stamp{};
-      t_re.push_back(ms(t0, t1));
-      w_re.push_back(wallMs(t0, t1));
+      tally.recluster(t0, t1);
     }
-    if (k >= total * 3 / 4) {
-      t_ivc_late.push_back(t_ivc.back());
-      if (with_recluster) t_re_late.push_back(t_re.back());
-    }
+    tally.lateQuarter(k, total, with_recluster);
     const core::ViewpointClusterSet set = ivc.clusterSet(delta.stamp_ns);
     topology::TopologyInput in;
     in.robot_w = robot;
     in.clusters = &set;
     in.map_changed_w = changed;  // empty box: nothing new in the window, no edge re-check
     t0 = Stamp{};
-    last_topo = topo.update(in, scene.grid());
+    const auto ts = topo.update(in, scene.grid());
     t1 = Stamp{};
-    t_topo.push_back(ms(t0, t1));
-    w_topo.push_back(wallMs(t0, t1));
-    astar += last_topo.astar_searches;
-    expansions += last_topo.astar_expansions;
-    straight += last_topo.straight_tests;
-    checked += last_topo.edges_checked;
-    pruned += last_topo.edges_pruned;
-    repaired += last_topo.edges_repaired;
+    tally.topology(ts, t0, t1);
   }
   nlohmann::json j;
   j["steps"] = total;
-  j["frontier_clusters_added"] = fc_added;
-  j["frontier_clusters_removed"] = fc_removed;
-  j["frontier_clusters_changed"] = fc_changed;
-  j["live_clusters_max"] = max_live;
-  j["viewpoint_clusters_max"] = max_vcs;
-  j["viewpoints_generated_ivc"] = vps;
-  j["unreachable_clusters_end"] = unreachable;
-  j["can_ivc"] = summary(t_ivc);
-  j["can_ivc_last_quarter"] = summary(t_ivc_late);
-  if (with_recluster) {
-    j["can_recluster"] = summary(t_re);
-    j["can_recluster_last_quarter"] = summary(t_re_late);
-    j["ivc_speedup_mean"] = j["can_recluster"]["mean_ms"].get<double>() / std::max(1e-9, j["can_ivc"]["mean_ms"].get<double>());
-    j["ivc_speedup_last_quarter"] = j["can_recluster_last_quarter"]["mean_ms"].get<double>() /
-                                     std::max(1e-9, j["can_ivc_last_quarter"]["mean_ms"].get<double>());
-  }
-  j["topo"] = summary(t_topo);
-  j["wall_clock"] = {{"can_ivc", summary(w_ivc)}, {"can_recluster", summary(w_re)}, {"topo", summary(w_topo)}};
-  j["topo_astar_searches"] = astar;
-  j["topo_astar_expansions"] = expansions;
-  j["topo_straight_tests"] = straight;
-  j["topo_edges_checked"] = checked;
-  j["topo_edges_pruned"] = pruned;
-  j["topo_edges_repaired"] = repaired;
-  j["topo_nodes_end"] = topo.nodeCount();
-  j["topo_edges_end"] = topo.edgeCount();
-  j["topo_components_end"] = topo.connectedComponents();
+  tally.write(j, with_recluster, topo);
   // Path quality of the final graph: graph distance / Euclidean distance over node pairs that
   // lie 10-30 m apart along the flown path.
   const auto& path = steps_in ? std::vector<Vec3>{} : scene.path();
@@ -218,9 +238,8 @@ nlohmann::json runFlight(const slider::bench::FlightFiles& files, std::size_t ma
   re_cfg.mode = viewpoint::ClusteringMode::kRecluster;
   viewpoint::ViewpointCore ivc(ivc_cfg), re(re_cfg);
   topology::TopologyCore topo(topo_cfg);
-  std::vector<double> t_ivc, t_re, t_topo, t_ivc_late, t_re_late, w_ivc, w_re, w_topo;
-  std::size_t fc_added = 0, fc_removed = 0, fc_changed = 0, vps = 0, unreachable = 0, max_live = 0, max_vcs = 0;
-  std::size_t astar = 0, expansions = 0, straight = 0, checked = 0, pruned = 0, repaired = 0, keyframes = 0, no_map = 0;
+  Tally tally;
+  std::size_t keyframes = 0, no_map = 0;
   std::size_t vp_total = 0, vp_in_obstacle = 0;
   double inflation_m = 0.0;
   const std::size_t total = std::min(rec.steps.size(), max_steps);
@@ -238,26 +257,14 @@ nlohmann::json runFlight(const slider::bench::FlightFiles& files, std::size_t ma
     Stamp t0;
     const auto si = ivc.update(step.delta, robot, grid);
     Stamp t1;
-    t_ivc.push_back(ms(t0, t1));
-    w_ivc.push_back(wallMs(t0, t1));
-    fc_added += si.clusters_added;
-    fc_removed += si.clusters_removed;
-    fc_changed += si.clusters_changed;
-    vps += si.viewpoints_generated;
-    unreachable = si.unreachable_clusters;
-    max_live = std::max(max_live, si.live_clusters);
-    max_vcs = std::max(max_vcs, si.total_vcs);
+    tally.viewpoints(si, t0, t1);
     if (with_recluster) {
       t0 = Stamp{};
       (void)re.update(step.delta, robot, grid);
       t1 = Stamp{};
-      t_re.push_back(ms(t0, t1));
-      w_re.push_back(wallMs(t0, t1));
+      tally.recluster(t0, t1);
     }
-    if (k >= total * 3 / 4) {
-      t_ivc_late.push_back(t_ivc.back());
-      if (with_recluster) t_re_late.push_back(t_re.back());
-    }
+    tally.lateQuarter(k, total, with_recluster);
     const core::ViewpointClusterSet set = ivc.clusterSet(step.delta.stamp_ns);
     for (const auto& c : set.clusters)
       for (const auto& v : c.viewpoints) {
@@ -278,16 +285,9 @@ nlohmann::json runFlight(const slider::bench::FlightFiles& files, std::size_t ma
     t0 = Stamp{};
     const auto ts = topo.update(in, grid);
     t1 = Stamp{};
-    t_topo.push_back(ms(t0, t1));
-    w_topo.push_back(wallMs(t0, t1));
+    tally.topology(ts, t0, t1);
     changed = core::Aabb{};
     full_recheck = false;
-    astar += ts.astar_searches;
-    expansions += ts.astar_expansions;
-    straight += ts.straight_tests;
-    checked += ts.edges_checked;
-    pruned += ts.edges_pruned;
-    repaired += ts.edges_repaired;
   }
   nlohmann::json j;
   j["source"] = files.dir;
@@ -298,35 +298,9 @@ nlohmann::json runFlight(const slider::bench::FlightFiles& files, std::size_t ma
   if (!feed.firstError().empty()) j["map_first_rejection"] = feed.firstError();
   j["steps_before_first_keyframe"] = no_map;
   j["keyframes_full_recheck"] = keyframes;
-  j["frontier_clusters_added"] = fc_added;
-  j["frontier_clusters_removed"] = fc_removed;
-  j["frontier_clusters_changed"] = fc_changed;
-  j["live_clusters_max"] = max_live;
-  j["viewpoint_clusters_max"] = max_vcs;
-  j["viewpoints_generated_ivc"] = vps;
-  j["unreachable_clusters_end"] = unreachable;
   j["published_viewpoints_checked"] = vp_total;
   j["published_viewpoints_in_inflated_cells"] = vp_in_obstacle;
-  j["can_ivc"] = summary(t_ivc);
-  j["can_ivc_last_quarter"] = summary(t_ivc_late);
-  if (with_recluster) {
-    j["can_recluster"] = summary(t_re);
-    j["can_recluster_last_quarter"] = summary(t_re_late);
-    j["ivc_speedup_mean"] = j["can_recluster"]["mean_ms"].get<double>() / std::max(1e-9, j["can_ivc"]["mean_ms"].get<double>());
-    j["ivc_speedup_last_quarter"] = j["can_recluster_last_quarter"]["mean_ms"].get<double>() /
-                                     std::max(1e-9, j["can_ivc_last_quarter"]["mean_ms"].get<double>());
-  }
-  j["topo"] = summary(t_topo);
-  j["wall_clock"] = {{"can_ivc", summary(w_ivc)}, {"can_recluster", summary(w_re)}, {"topo", summary(w_topo)}};
-  j["topo_astar_searches"] = astar;
-  j["topo_astar_expansions"] = expansions;
-  j["topo_straight_tests"] = straight;
-  j["topo_edges_checked"] = checked;
-  j["topo_edges_pruned"] = pruned;
-  j["topo_edges_repaired"] = repaired;
-  j["topo_nodes_end"] = topo.nodeCount();
-  j["topo_edges_end"] = topo.edgeCount();
-  j["topo_components_end"] = topo.connectedComponents();
+  tally.write(j, with_recluster, topo);
   return j;
 }
 
