@@ -7,7 +7,7 @@ slider_add_test(NAME ground_station_node_test LABEL component SOURCES test/groun
 
 # slider_echo: one-line summaries of topics (a debugging aid for operators).
 add_executable(slider_echo echo_main.cpp)
-target_link_libraries(slider_echo PRIVATE slider::dds slider::msg CLI11::CLI11)
+target_link_libraries(slider_echo PRIVATE ground_station_core slider::dds slider::msg CLI11::CLI11)
 slider_target_defaults(slider_echo)
 install(TARGETS slider_echo RUNTIME DESTINATION bin)
 

@@ -8,6 +8,7 @@
 
 #include "slider/dds/executor.h"
 #include "slider/dds/reader.h"
+#include "slider/ground_station/health_monitor.h"
 #include "slider/msg/topics.h"
 
 using namespace slider;
@@ -22,16 +23,6 @@ const char* plannerState(core::PlannerState s) {
     case core::PlannerState::kFinished: return "finished";
     case core::PlannerState::kReturning: return "returning";
     case core::PlannerState::kPaused: return "paused";
-  }
-  return "?";
-}
-const char* componentState(core::ComponentState s) {
-  switch (s) {
-    case core::ComponentState::kStarting: return "starting";
-    case core::ComponentState::kRunning: return "running";
-    case core::ComponentState::kDegraded: return "degraded";
-    case core::ComponentState::kStopping: return "stopping";
-    case core::ComponentState::kError: return "error";
   }
   return "?";
 }
@@ -105,7 +96,7 @@ int main(int argc, char** argv) {
     if (on(t::DiagStats::kName))
       add(std::make_shared<dds::Reader<t::DiagStats>>(p, [](core::ComponentStats&& s) {
         std::cout << "diag/stats " << s.component << " t=" << sec(s.stamp_ns) << " pid=" << s.pid
-                  << " state=" << componentState(s.state) << " cpu=" << s.cpu_percent << "% rss=" << s.rss_bytes / 1000000 << "MB";
+                  << " state=" << ground_station::toString(s.state) << " cpu=" << s.cpu_percent << "% rss=" << s.rss_bytes / 1000000 << "MB";
         for (const auto& st : s.stages) std::cout << " " << st.name << "=" << st.mean_ms << "/" << st.p95_ms << "ms(n" << st.count << ")";
         for (const auto& c : s.counters) std::cout << " " << c.name << "=" << c.value;
         std::cout << std::endl;
