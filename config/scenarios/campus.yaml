@@ -4,3 +4,6 @@ sliding_map:
 viewpoint:
   template:
     max_height_m: 25.0
+planner:
+  flight_band:
+    max_z_m: 25.0

@@ -8,9 +8,11 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "slider/core/occupancy_query.h"
 #include "slider/map/grid_replica.h"
 #include "slider/node/context.h"
 #include "slider/planner/planner.h"
@@ -29,6 +31,14 @@ class PlannerNode {
     c.get("progress_timeout_s", cfg_.progress_timeout_s, {0.0, 600.0}, "s");
     c.get("progress_min_m", cfg_.progress_min_m, {0.01, 10.0}, "m");
     c.get("fly_through", cfg_.fly_through);
+    auto band = c.section("flight_band");
+    band.get("min_z_m", band_min_z_, {-1e4, 1e4}, "m");
+    band.get("max_z_m", band_max_z_, {-1e4, 1e4}, "m");
+    if (!(band_min_z_ < band_max_z_)) {
+      throw std::invalid_argument("planner.flight_band: min_z_m (" + std::to_string(band_min_z_) +
+                                  ") must be below max_z_m (" + std::to_string(band_max_z_) + ")");
+    }
+    map_ = core::FlightBandQuery(replica_, band_min_z_, band_max_z_);
     auto lim = c.section("limits");
     lim.get("v_max", cfg_.local.v_max, {0.1, 20.0}, "m/s");
     lim.get("a_max", cfg_.local.a_max, {0.1, 30.0}, "m/s^2");
@@ -46,13 +56,14 @@ class PlannerNode {
     loc.get("astar_resolution_m", cfg_.local.astar_resolution_m, {0.05, 2.0}, "m");
     loc.get("corridor_max_grow_m", cfg_.local.corridor_max_grow_m, {0.1, 20.0}, "m");
     loc.get("yaw_view_dist_m", cfg_.local.yaw_view_dist_m, {0.0, 100.0}, "m");
+    loc.get("max_descent_slope", cfg_.local.max_descent_slope, {0.0, 100.0});
     cfg_.selector.mode = mode == "greedy" ? SelectionMode::kGreedyNearest : SelectionMode::kTour;
     cfg_.selector.v_max = cfg_.local.v_max;
     cfg_.selector.yaw_rate_max = cfg_.local.yaw_rate_max;
     cfg_.validate();
     paths_cfg_.validate();
     planner_.emplace(cfg_);
-    paths_ = std::make_unique<TopoGraphPaths>(graph_, &replica_, paths_cfg_);
+    paths_ = std::make_unique<TopoGraphPaths>(graph_, &map_, paths_cfg_);
 
     traj_out_ = &ctx.advertise<msg::topics::PlanningTrajectory>();
     status_out_ = &ctx.advertise<msg::topics::PlanningStatus>();
@@ -72,11 +83,11 @@ class PlannerNode {
     ctx.subscribe<msg::topics::TopologyGraph>([this](core::TopoGraph&& g) {
       try {
         graph_ = std::move(g);
-        paths_ = std::make_unique<TopoGraphPaths>(graph_, &replica_, paths_cfg_);
+        paths_ = std::make_unique<TopoGraphPaths>(graph_, &map_, paths_cfg_);
       } catch (const std::invalid_argument&) {
         ctx_.stats().add("planner.dropped_bad_graph");
         graph_ = core::TopoGraph{};
-        paths_ = std::make_unique<TopoGraphPaths>(graph_, &replica_, paths_cfg_);
+        paths_ = std::make_unique<TopoGraphPaths>(graph_, &map_, paths_cfg_);
       }
     });
     ctx.onMissionCommand([this](const core::MissionCommand& m) {
@@ -94,7 +105,7 @@ class PlannerNode {
       ctx_.stats().add(std::string("map.") + map::toString(r.status));
       return;
     }
-    if (have_traj_ && planner_->isBlocked(current_, replica_, ctx_.now())) {
+    if (have_traj_ && planner_->isBlocked(current_, map_, ctx_.now())) {
       ctx_.stats().add("planner.blocked_replans");
       replan(ctx_.now());
     }
@@ -107,7 +118,7 @@ class PlannerNode {
     in.odometry = odom_;
     in.clusters = &clusters_;
     in.paths = paths_.get();
-    in.map = &replica_;
+    in.map = &map_;
     in.current = have_traj_ ? &current_ : nullptr;
     PlannerOutput out;
     try {
@@ -122,7 +133,7 @@ class PlannerNode {
           s.position_w = st.position; s.velocity_w = st.velocity; s.acceleration_w = st.acceleration;
           s.yaw_rad = st.yaw; s.yaw_rate = st.yaw_rate;
         }
-        auto br = planner_->localPlanner().brake(s, in.current, replica_, now);
+        auto br = planner_->localPlanner().brake(s, in.current, map_, now);
         out.trajectory = std::move(br.trajectory);
         out.status.state = core::PlannerState::kPaused;
         out.status.detail = "paused by mission command";
@@ -169,6 +180,9 @@ class PlannerNode {
   TopoGraphPathsConfig paths_cfg_;
   std::optional<Planner> planner_;
   map::GridReplica replica_;
+  // What the planner sees: the replica inside the flight band (flight_band.min_z_m/max_z_m).
+  double band_min_z_ = -1e4, band_max_z_ = 1e4;
+  core::FlightBandQuery map_{replica_, -1e4, 1e4};
   core::TopoGraph graph_;
   std::unique_ptr<TopoGraphPaths> paths_;
   dds::Writer<msg::topics::PlanningTrajectory>* traj_out_ = nullptr;

@@ -221,6 +221,13 @@ class SimNode {
       truth_w_->write(gt);
       next_truth_ns_ = now + static_cast<core::TimeNs>(1e9 / truth_rate_hz_) - 1000;
       ctx_.stats().set("sim.collisions", gt.collisions);
+      if (gt.collisions > logged_collisions_) {
+        const auto& vs = sim_->vehicle().stats();
+        log::warn("collision #{} at t={:.2f}s, position ({:.2f}, {:.2f}, {:.2f})", gt.collisions,
+                        core::toSec(vs.last_collision_ns), vs.last_collision_w.x(), vs.last_collision_w.y(),
+                        vs.last_collision_w.z());
+        logged_collisions_ = gt.collisions;
+      }
     }
   }
 
@@ -272,6 +279,7 @@ class SimNode {
   Clock::time_point wall_start_{};
   std::uint64_t step_ = 0;
   core::TimeNs next_odom_ns_ = 0, next_truth_ns_ = 0;
+  std::uint32_t logged_collisions_ = 0;
   dds::Writer<msg::topics::SimClock>* clock_w_ = nullptr;
   dds::Writer<msg::topics::Odom>* odom_w_ = nullptr;
   dds::Writer<msg::topics::LidarPoints>* lidar_w_ = nullptr;

@@ -45,6 +45,7 @@ void LocalPlannerConfig::validate() const {
     throw std::invalid_argument("LocalPlannerConfig.max_refine_iterations must be in [1, 100]");
   if (!pos(check_dt_s, 0.1)) throw std::invalid_argument("LocalPlannerConfig.check_dt_s must be in (0, 0.1]");
   if (!in(yaw_view_dist_m, 0.0, 100.0)) throw std::invalid_argument("LocalPlannerConfig.yaw_view_dist_m must be in [0, 100]");
+  if (!in(max_descent_slope, 0.0, 100.0)) throw std::invalid_argument("LocalPlannerConfig.max_descent_slope must be in [0, 100]");
   if (!in(start_escape_m, 0.0, 5.0)) throw std::invalid_argument("LocalPlannerConfig.start_escape_m must be in [0, 5]");
   if (!in(corridor_slowdown, 1.0, 2.0)) throw std::invalid_argument("LocalPlannerConfig.corridor_slowdown must be in [1, 2]");
   if (!pos(min_plan_dist_m, 1.0)) throw std::invalid_argument("LocalPlannerConfig.min_plan_dist_m must be in (0, 1]");
@@ -55,12 +56,36 @@ LocalPlanner::LocalPlanner(const LocalPlannerConfig& cfg) : cfg_(cfg) { cfg_.val
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDescentSlack = 0.05;  // m: height noise a hold or a level flight may show
 
 Aabb shrink(const Aabb& b, double m) {
   Aabb s{b.min + Vec3::Constant(m), b.max - Vec3::Constant(m)};
   for (int k = 0; k < 3; ++k)
     if (s.min[k] > s.max[k]) s.min[k] = s.max[k] = 0.5 * (b.min[k] + b.max[k]);
   return s;
+}
+
+// How deep p lies inside the inflated layer: the distance to the nearest free sample along
+// 26 directions at resolution steps, up to max_m (0 when p itself is free, max_m when nothing
+// free is found). Used while escaping from an inflated start: the trajectory may cross the
+// inflated layer to get out, but never deeper into it than where it started.
+double inflatedDepth(const core::OccupancyQuery& map, const Vec3& p, double max_m) {
+  if (!map.isInflated(p)) return 0.0;
+  const double res = map.resolution();
+  double best = max_m;
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const Vec3 dir = Vec3(dx, dy, dz).normalized();
+        for (double r = res; r < best; r += res) {
+          if (!map.isInflated(p + dir * r)) {
+            best = r;
+            break;
+          }
+        }
+      }
+  return best;
 }
 
 // Every cell touching the box is free (lattice at resolution incl. both faces).
@@ -209,6 +234,10 @@ TrajectoryCheck LocalPlanner::check(const Trajectory& traj, const core::Occupanc
   const double alim = std::max(cfg_.a_max, s0.acceleration.norm()) * (1 + 1e-3);
   const double wlim = std::max(cfg_.yaw_rate_max, std::abs(s0.yaw_rate)) * (1 + 1e-3);
   bool escaping = escape_from != nullptr;
+  const double depth_max = cfg_.start_escape_m + map.resolution();
+  const double start_depth = escaping ? inflatedDepth(map, *escape_from, depth_max) : 0.0;
+  double horizontal = 0.0;  // horizontal path length flown so far (m)
+  Vec3 last = s0.position;
   for (double t = 0.0;; t += cfg_.check_dt_s) {
     const double tt = std::min(t, D);
     const auto s = traj.evaluateLocal(tt);
@@ -217,7 +246,16 @@ TrajectoryCheck LocalPlanner::check(const Trajectory& traj, const core::Occupanc
     c.max_accel = std::max(c.max_accel, s.acceleration.norm());
     c.max_yaw_rate = std::max(c.max_yaw_rate, std::abs(s.yaw_rate));
     if (escaping && (s.position - *escape_from).norm() > cfg_.start_escape_m) escaping = false;
-    if (!escaping && map.isInflated(s.position) && c.collision_free) {
+    // Escaping: inflated samples are allowed, but none deeper than the start (half a cell of
+    // slack for the direction sampling). A start 0.03 m inside the layer over a shelf top must
+    // not let the trajectory sink onto the shelf (garage seed 1, collision at t = 26 s).
+    const bool hit = map.isInflated(s.position) &&
+                     (!escaping || inflatedDepth(map, s.position, depth_max) > start_depth + 0.5 * map.resolution());
+    horizontal += (s.position - last).head<2>().norm();
+    last = s.position;
+    const bool blind_descent = s0.position.z() - s.position.z() > cfg_.max_descent_slope * horizontal + kDescentSlack;
+    if (blind_descent && !c.blind_descent) c.blind_descent = true;
+    if ((hit || blind_descent) && c.collision_free) {
       c.collision_free = false;
       c.first_collision_s = tt;
     }
@@ -483,6 +521,13 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   if ((ref.front() - start.position_w).norm() > 1e-6) ref.insert(ref.begin(), start.position_w);
   bool reaches_end = true;
   Vec3 lg = localGoal(ref, map, &reaches_end);
+  // No descent steeper than max_descent_slope (see the config): a lower goal is approached
+  // gradually, the height is lost over the horizontal distance flown.
+  const double z_floor = start.position_w.z() - cfg_.max_descent_slope * (lg - start.position_w).head<2>().norm();
+  if (lg.z() < z_floor) {
+    lg.z() = z_floor;
+    reaches_end = false;
+  }
   // A goal inside (or touching) the inflated layer: walk back toward the start to a point
   // whose A* cell is free.
   const double hc = 0.5 * std::max(cfg_.astar_resolution_m, map.resolution());
@@ -623,7 +668,9 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   res.stats.max_speed = chk.max_speed;
   res.stats.max_accel = chk.max_accel;
   res.stats.max_yaw_rate = chk.max_yaw_rate;
-  if (!chk.collision_free) return fail(LocalFailure::kCollision, "trajectory hits the inflated map", res);
+  if (!chk.collision_free)
+    return fail(LocalFailure::kCollision,
+                chk.blind_descent ? "trajectory descends steeper than max_descent_slope" : "trajectory hits the inflated map", res);
   if (!chk.within_limits) return fail(LocalFailure::kTrajectoryFailed, "trajectory exceeds the limits", res);
   res.success = true;
   if (!res.stats.guide_reached_goal) res.stats.detail = "partial guide path (local goal not reachable in the window)";

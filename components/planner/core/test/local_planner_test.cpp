@@ -105,7 +105,9 @@ TEST(LocalPlanner, RandomObstacleFieldsNeverCollideNorExceedLimits) {
     const Vec3 start(0, 0, 1), goal(26, 0, 1);
     testutil::addForest(g, Vec3(2, -11, -1), Vec3(28, 11, 4), 90, 0.6, rng, {start, goal}, 1.0);
     g.inflate(0.3);
-    LocalPlanner lp;
+    LocalPlannerConfig cfg;
+    cfg.max_descent_slope = 100.0;  // off: the poles stand in a fully known map
+    LocalPlanner lp(cfg);
     // Closed loop: perfect tracking, replan every 0.1 s from the current trajectory state.
     PlanStart s;
     s.position_w = start;
@@ -190,6 +192,109 @@ TEST(LocalPlanner, IsBlockedDetectsNewObstacles) {
   EXPECT_TRUE(lp.isBlocked(r.trajectory, g2, 0));
   // Once past the obstacle the remaining part is free.
   EXPECT_FALSE(lp.isBlocked(r.trajectory, g2, r.trajectory.start_time_ns + core::fromSec(r.trajectory.duration())));
+}
+
+TEST(LocalPlanner, FlightBandKeepsTheTrajectoryOutOfTheUnseenFloor) {
+  // A wall across the window from z = 1.2 up: the only way past it is underneath, through
+  // space the map holds as unknown (= free). Without a band the planner takes it; inside a
+  // band [1.0, 4.0] it must not leave the band (it brakes instead).
+  TestGrid g = openGrid();
+  g.setWindow(Vec3(0, 0, 1), Vec3(10, 10, 3));
+  g.addBox(Vec3(5, -15, 1.2), Vec3(5.3, 15, 6));
+  g.inflate(0.3);
+  LocalPlannerConfig cfg;
+  cfg.max_descent_slope = 100.0;  // off: this test is about the band alone
+  LocalPlanner lp(cfg);
+  PlanStart s;
+  s.position_w = Vec3(0, 0, 1.5);
+  const std::vector<Vec3> ref{Vec3(0, 0, 1.5), Vec3(9, 0, 1.5)};
+  const auto free_run = lp.plan(s, ref, 0.0, g, 0);
+  ASSERT_TRUE(free_run.success) << free_run.stats.detail;
+  double min_z = 1e9;
+  for (double t = 0; t <= free_run.trajectory.duration(); t += 0.01)
+    min_z = std::min(min_z, free_run.trajectory.evaluateLocal(t).position.z());
+  EXPECT_LT(min_z, 1.0);  // it dips under the wall
+
+  const core::FlightBandQuery band(g, 1.0, 4.0);
+  const auto banded = lp.plan(s, ref, 0.0, band, 0);
+  EXPECT_FALSE(banded.success);
+  const auto d = denseCheck(banded.trajectory, band);
+  EXPECT_FALSE(d.collision);
+  for (double t = 0; t <= banded.trajectory.duration(); t += 0.01) {
+    const double z = banded.trajectory.evaluateLocal(t).position.z();
+    EXPECT_GE(z, 1.0 - 1e-6);
+    EXPECT_LE(z, 4.0 + 1e-6);
+  }
+  // A goal reachable inside the band is still reached.
+  const auto ok = lp.plan(s, {Vec3(0, 0, 1.5), Vec3(4, 3, 2.5)}, 0.0, band, 0);
+  ASSERT_TRUE(ok.success) << ok.stats.detail;
+  EXPECT_FALSE(denseCheck(ok.trajectory, band).collision);
+}
+
+TEST(LocalPlanner, EscapeFromTheInflatedLayerNeverGoesDeeper) {
+  // A shelf top at z = 1.0, inflated to 1.3; the robot starts 0.05 m inside the layer.
+  TestGrid g = openGrid();
+  g.addBox(Vec3(-2, -2, 0), Vec3(6, 2, 1.0));
+  g.inflate(0.3);
+  LocalPlanner lp;
+  const Vec3 start(0, 0, 1.25);
+  ASSERT_TRUE(g.isInflated(start));
+  auto traj = [&](const Vec3& end) {
+    core::Trajectory t;
+    t.pieces = solveMinJerk({start, end}, {1.0}, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero());
+    return t;
+  };
+  // Sinking 0.2 m onto the shelf while within the escape radius: rejected.
+  EXPECT_FALSE(lp.check(traj(Vec3(0.3, 0, 1.05)), g, &start).collision_free);
+  // Climbing out: accepted; sideways at the same height: accepted (not deeper).
+  EXPECT_TRUE(lp.check(traj(Vec3(0.2, 0, 1.6)), g, &start).collision_free);
+  EXPECT_TRUE(lp.check(traj(Vec3(0.4, 0, 1.25)), g, &start).collision_free);
+  // Without the escape the same climb counts as a collision (it starts inflated).
+  EXPECT_FALSE(lp.check(traj(Vec3(0.2, 0, 1.6)), g, nullptr).collision_free);
+}
+
+TEST(LocalPlanner, DescendsNoSteeperThanTheSlopeLimit) {
+  // A goal 1.5 m below and 3 m ahead: the local goal is lifted to the slope, the trajectory
+  // never drops faster than max_descent_slope per metre flown; level and climbing flight are
+  // unaffected. With the limit off the goal itself is reached.
+  TestGrid g = openGrid();
+  LocalPlannerConfig limited;
+  limited.max_descent_slope = 0.06;
+  LocalPlanner lp(limited);
+  PlanStart s;
+  s.position_w = Vec3(0, 0, 2.5);
+  const auto r = lp.plan(s, {Vec3(0, 0, 2.5), Vec3(3, 0, 1.0)}, 0.0, g, 0);
+  ASSERT_TRUE(r.success) << r.stats.detail;
+  double h = 0.0;
+  Vec3 last = s.position_w;
+  for (double t = 0; t <= r.trajectory.duration(); t += 0.01) {
+    const Vec3 p = r.trajectory.evaluateLocal(t).position;
+    h += (p - last).head<2>().norm();
+    last = p;
+    EXPECT_LE(2.5 - p.z(), 0.06 * h + 0.05 + 1e-9) << "t " << t;
+  }
+  EXPECT_GT(last.z(), 2.2);
+  EXPECT_GT(last.x(), 2.5);
+  const auto up = lp.plan(s, {Vec3(0, 0, 2.5), Vec3(3, 0, 2.9)}, 0.0, g, 0);
+  ASSERT_TRUE(up.success) << up.stats.detail;
+  EXPECT_NEAR(up.trajectory.evaluateLocal(up.trajectory.duration()).position.z(), 2.9, 1e-3);
+  LocalPlannerConfig off;
+  off.max_descent_slope = 100.0;
+  const auto free_run = LocalPlanner(off).plan(s, {Vec3(0, 0, 2.5), Vec3(3, 0, 1.0)}, 0.0, g, 0);
+  ASSERT_TRUE(free_run.success);
+  EXPECT_NEAR(free_run.trajectory.evaluateLocal(free_run.trajectory.duration()).position.z(), 1.0, 1e-3);
+}
+
+TEST(FlightBandQuery, BandIsInflatedObstacleButNotRawOccupancy) {
+  TestGrid g = openGrid();
+  const core::FlightBandQuery band(g, 0.5, 3.5);
+  EXPECT_TRUE(band.isInflated(Vec3(0, 0, 0.4)));
+  EXPECT_TRUE(band.isInflated(Vec3(0, 0, 3.6)));
+  EXPECT_FALSE(band.isInflated(Vec3(0, 0, 2.0)));
+  EXPECT_FALSE(band.isOccupied(Vec3(0, 0, 0.4)));  // visibility is unaffected
+  EXPECT_FALSE(band.lineFree(Vec3(0, 0, 2), Vec3(3, 0, 0.2), true));
+  EXPECT_TRUE(band.lineFree(Vec3(0, 0, 2), Vec3(3, 0, 0.2), false));
+  EXPECT_TRUE(band.lineFree(Vec3(0, 0, 2), Vec3(3, 0, 1.0), true));
 }
 
 TEST(LocalPlanner, BadInputRejected) {

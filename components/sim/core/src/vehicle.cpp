@@ -51,15 +51,21 @@ void Vehicle::advanceTo(core::TimeNs t_ns, const World& world) {
   // Collision sweep along the segment at <= half-voxel steps.
   const int steps = std::max(1, static_cast<int>(std::ceil(dist / (0.5 * world.grid.resolution()))));
   bool collided = false, outside = false;
+  core::Vec3 hit = p0;
   for (int k = 1; k <= steps; ++k) {
     const core::Vec3 p = p0 + delta * (static_cast<double>(k) / steps);
     if (!world.grid.bounds().contains(p) || p.z() < world.flight_z_min_m || p.z() > world.flight_z_max_m) outside = true;
     if (world.grid.sphereCollides(p, cfg_.robot_radius_m) || p.z() - cfg_.robot_radius_m < world.grid.bounds().min.z()) {
       collided = true;
+      hit = p;
       break;
     }
   }
-  if (collided && !stats_.in_collision) ++stats_.collisions;
+  if (collided && !stats_.in_collision) {
+    ++stats_.collisions;
+    stats_.last_collision_w = hit;
+    stats_.last_collision_ns = t_ns;
+  }
   stats_.in_collision = collided;
   if (outside && !outside_) ++stats_.out_of_bounds;
   outside_ = outside;

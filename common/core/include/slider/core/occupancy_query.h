@@ -23,4 +23,34 @@ class OccupancyQuery {
   [[nodiscard]] virtual Aabb windowBounds() const = 0;
 };
 
+// A flight band (geofence in height) over another map: for the robot centre, space below
+// min_z_m or above max_z_m counts as inflated obstacle, so every planner query (guide path,
+// corridor, dense trajectory check, inflated line of sight) keeps the robot inside it. Raw
+// occupancy and raw line of sight (visibility) are the base map's. The LiDAR's vertical FoV
+// (-7 deg) leaves the floor under the robot unseen, and unknown is free: without the band a
+// trajectory may sag into the floor (garage, seed 1: collision at z = 0.18 m).
+class FlightBandQuery final : public OccupancyQuery {
+ public:
+  FlightBandQuery(const OccupancyQuery& base, double min_z_m, double max_z_m)
+      : base_(&base), min_z_(min_z_m), max_z_(max_z_m) {}
+  [[nodiscard]] bool inBand(const Vec3& p_w) const { return p_w.z() >= min_z_ && p_w.z() <= max_z_; }
+  [[nodiscard]] double resolution() const override { return base_->resolution(); }
+  [[nodiscard]] bool inWindow(const Vec3& p_w) const override { return base_->inWindow(p_w); }
+  [[nodiscard]] bool isOccupied(const Vec3& p_w) const override { return base_->isOccupied(p_w); }
+  [[nodiscard]] bool isInflated(const Vec3& p_w) const override { return !inBand(p_w) || base_->isInflated(p_w); }
+  // The band is convex in z: a segment stays inside when both ends do (the end cell is
+  // excluded from the obstacle test, as in the base map, but not from the band).
+  [[nodiscard]] bool lineFree(const Vec3& a_w, const Vec3& b_w, bool inflated) const override {
+    if (inflated && (!inBand(a_w) || !inBand(b_w))) return false;
+    return base_->lineFree(a_w, b_w, inflated);
+  }
+  [[nodiscard]] Aabb windowBounds() const override { return base_->windowBounds(); }
+  [[nodiscard]] double minZ() const { return min_z_; }
+  [[nodiscard]] double maxZ() const { return max_z_; }
+
+ private:
+  const OccupancyQuery* base_;
+  double min_z_, max_z_;
+};
+
 }  // namespace slider::core

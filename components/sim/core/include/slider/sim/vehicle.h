@@ -29,6 +29,8 @@ struct VehicleStats {
   std::uint32_t trajectories_received = 0;
   std::uint32_t trajectories_rejected = 0;   // empty / non-finite
   bool in_collision = false;
+  core::Vec3 last_collision_w = core::Vec3::Zero();  // where the last collision event began
+  core::TimeNs last_collision_ns = 0;
   double distance_m = 0.0;
   double max_speed_mps = 0.0;
   double max_accel_mps2 = 0.0;
