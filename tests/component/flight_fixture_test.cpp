@@ -101,13 +101,13 @@ TEST_F(FlightFixture, FrontierReplayIsDeterministicAndLocalAgreesWithGlobal) {
 
   // Voxels both observation maps hold: same frontier tier (LiDAR / camera / none).
   std::size_t shared = 0, agree = 0, frontier_local = 0;
-  for (const auto& [key, v] : a.observationMap().voxels()) {
+  a.observationMap().forEach([&](sf::VoxelKey key, const sf::ObsVoxel& v) {
     const auto* w = g.observationMap().find(key);
-    if (!w) continue;
+    if (!w) return;
     ++shared;
     agree += v.recorded == w->recorded ? 1 : 0;
     frontier_local += v.recorded != sf::FrontierTier::kNone ? 1 : 0;
-  }
+  });
   ASSERT_GT(shared, 1000u);
   EXPECT_GT(frontier_local, 100u);
   const double ratio = static_cast<double>(agree) / static_cast<double>(shared);

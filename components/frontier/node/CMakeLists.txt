@@ -1,5 +1,5 @@
 # node of frontier: lidar/points + odom + map/update -> frontier/clusters (+ _state) (see ../README.md)
-slider_add_node(NAME slider_frontier SOURCES frontier_node.cpp DEPS frontier_core slider::map)
+slider_add_node(NAME slider_frontier SOURCES frontier_node.cpp DEPS frontier_core viewpoint_core slider::map)  # viewpoint_core: the cluster-delta file format (checkpoint)
 
 # Component test (real process over DDS). slider_test_support is defined later, in tests/.
 if(SLIDER_BUILD_TESTS)

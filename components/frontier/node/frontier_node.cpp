@@ -2,6 +2,8 @@
 // frontier/clusters_state (full state, transient-local). See ../README.md.
 #include <cmath>
 #include <deque>
+#include <filesystem>
+#include <stdexcept>
 #include <optional>
 #include <string>
 #include <utility>
@@ -9,6 +11,8 @@
 #include "slider/frontier/frontier_detector.h"
 #include "slider/map/grid_replica.h"
 #include "slider/node/context.h"
+#include "slider/node/log.h"
+#include "slider/viewpoint/delta_recording.h"
 
 namespace slider::frontier {
 
@@ -53,6 +57,9 @@ class FrontierNode {
     c.get("recheck_nearby_clusters", cfg_.recheck_nearby_clusters);
     c.get("full_state_period_s", full_state_period_s_, {0.1, 600.0}, "s");
     c.get("max_pending_scans", max_pending_, {1, 100}, "scans");
+    auto ck = c.section("checkpoint");
+    ck.get("file", checkpoint_file_);
+    ck.get("period_s", checkpoint_period_s_, {0.1, 3600.0}, "s");
     cfg_.validate();
     core_.emplace(cfg_);
 
@@ -67,6 +74,8 @@ class FrontierNode {
     });
     ctx.subscribe<msg::topics::LidarPoints>([this](core::LidarScan&& s) { onScan(std::move(s)); });
     ctx.every(full_state_period_s_, [this](node::TimeNs now) { state_->write(core_->fullState(last_stamp_ ? last_stamp_ : now)); });
+    restoreCheckpoint();
+    if (!checkpoint_file_.empty()) ctx.every(checkpoint_period_s_, [this](node::TimeNs now) { writeCheckpoint(now); });
   }
 
  private:
@@ -76,6 +85,43 @@ class FrontierNode {
     const auto r = state_topic ? replica_.applyKeyframe(u) : replica_.applyUpdate(u);
     if (!r.ok()) ctx_.stats().add(std::string("frontier.map_") + map::toString(r.status));
     drain();
+  }
+
+  // Checkpoint of L_clu (checkpoint.file): written every checkpoint.period_s (to a temporary
+  // file, then renamed: a kill mid-write leaves the previous one), read at start-up. A DDS
+  // transient-local sample lives in its writer, so it dies with the process; the file is
+  // what lets a restarted frontier keep its cluster ids and the clusters outside the window.
+  void restoreCheckpoint() {
+    if (checkpoint_file_.empty() || !std::filesystem::exists(checkpoint_file_)) return;
+    try {
+      const viewpoint::DeltaRecording rec = viewpoint::loadRecording(checkpoint_file_);
+      if (rec.steps.size() != 1) throw std::runtime_error(checkpoint_file_ + ": expected one full-state step");
+      core_->restoreState(rec.steps.front().delta);
+      ctx_.stats().add("frontier.restored_clusters", rec.steps.front().delta.changed.size());
+      log::info("frontier: restored {} clusters (version {}) from checkpoint {}", rec.steps.front().delta.changed.size(),
+                rec.steps.front().delta.version, checkpoint_file_);
+    } catch (const std::exception& e) {
+      ctx_.stats().add("frontier.checkpoint_rejected");
+      log::warn("frontier: checkpoint not used, starting empty: {}", e.what());
+    }
+  }
+
+  void writeCheckpoint(node::TimeNs now) {
+    if (checkpoint_file_.empty() || !processed_any_) return;
+    auto t = ctx_.stats().time("frontier.checkpoint");
+    viewpoint::DeltaRecording rec;
+    rec.scene = "frontier checkpoint";
+    viewpoint::RecordedStep step;
+    step.delta = core_->fullState(last_stamp_ ? last_stamp_ : now);
+    rec.steps.push_back(std::move(step));
+    const std::string tmp = checkpoint_file_ + ".tmp";
+    try {
+      viewpoint::saveRecording(rec, tmp);
+      std::filesystem::rename(tmp, checkpoint_file_);
+    } catch (const std::exception& e) {
+      ctx_.stats().add("frontier.checkpoint_failed");
+      log::warn("frontier: checkpoint {} not written: {}", checkpoint_file_, e.what());
+    }
   }
 
   void onScan(core::LidarScan&& s) {
@@ -96,6 +142,7 @@ class FrontierNode {
   }
 
   void process(const core::LidarScan& scan) {
+    processed_any_ = true;
     FrontierUpdate up;
     {
       auto t = ctx_.stats().time("frontier.detect");
@@ -137,6 +184,9 @@ class FrontierNode {
   double full_state_period_s_ = 1.0;
   int max_pending_ = 4;
   core::TimeNs last_stamp_ = 0;
+  bool processed_any_ = false;
+  std::string checkpoint_file_;
+  double checkpoint_period_s_ = 5.0;
 };
 
 }  // namespace slider::frontier

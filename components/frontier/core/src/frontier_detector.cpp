@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <stdexcept>
+#include <string>
 #include <unordered_set>
 
 namespace slider::frontier {
@@ -58,7 +60,7 @@ FrontierDetector::SensorPoses FrontierDetector::posesFromBody(const core::Pose& 
 
 FrontierTier FrontierDetector::tierOf(const ObsVoxel& v, const core::Vec3& center) const {
   if (center.z() < cfg_.surface_min_z_m || center.z() > cfg_.surface_max_z_m ||
-      std::abs(static_cast<double>(v.normal.z())) > cfg_.surface_max_normal_z)
+      std::abs(v.normal().z()) > cfg_.surface_max_normal_z)
     return FrontierTier::kNone;  // not a surface a target can be on
   if (v.lidar != Quality::kGood) return FrontierTier::kLidar;
   if (v.camera != Quality::kGood) return FrontierTier::kCamera;
@@ -74,6 +76,7 @@ FrontierUpdate FrontierDetector::processScan(const core::LidarScan& scan, const 
   st.input_points = scan.size();
   out.delta.stamp_ns = scan.stamp_ns;
   out.delta.seq = seq_++;
+  processed_scan_ = true;
 
   const core::Pose& sp = scan.sensor_pose_w;
   if (!sp.position.allFinite() || !sp.orientation.coeffs().allFinite() || sp.orientation.norm() < 1e-6) {
@@ -168,11 +171,33 @@ const FrontierDetector::ScanCell* FrontierDetector::findCell(VoxelKey key) const
   }
 }
 
+void FrontierDetector::growCells(std::size_t cap) {
+  // Fresh table of `cap` slots holding the cells listed so far (re-inserted in list order).
+  std::vector<ScanCell> old;
+  old.reserve(cell_list_.size());
+  for (const std::uint32_t h : cell_list_) old.push_back(cells_[h]);
+  cells_.assign(cap, ScanCell{});
+  cell_gen_.assign(cap, 0);
+  gen_ = 1;
+  cell_list_.clear();
+  const std::size_t mask = cap - 1;
+  for (const ScanCell& c : old) {
+    std::size_t h = mix64(c.key) & mask;
+    while (cell_gen_[h] == gen_) h = (h + 1) & mask;
+    cell_gen_[h] = gen_;
+    cells_[h] = c;
+    cell_list_.push_back(static_cast<std::uint32_t>(h));
+  }
+}
+
 void FrontierDetector::ObtainUpdatedPoints(const core::LidarScan& scan, const core::Aabb& window, FrontierStats& st) {
   const std::size_t n = scan.size();
+  // Sized for the previous scan's voxel count (a scan has ~8x fewer voxels than points),
+  // grown when it passes half full.
   std::size_t cap = 1024;
-  while (cap < 2 * n) cap <<= 1;
-  if (cells_.size() < cap) {
+  while (cap < 4 * cell_list_.size()) cap <<= 1;
+  cell_list_.clear();
+  if (cells_.size() != cap) {
     cells_.assign(cap, ScanCell{});
     cell_gen_.assign(cap, 0);
     gen_ = 0;
@@ -181,11 +206,12 @@ void FrontierDetector::ObtainUpdatedPoints(const core::LidarScan& scan, const co
     std::fill(cell_gen_.begin(), cell_gen_.end(), 0);
     gen_ = 1;
   }
-  const std::size_t mask = cells_.size() - 1;
-  cell_list_.clear();
+  std::size_t mask = cells_.size() - 1;
   const core::Vec3 sensor = scan.sensor_pose_w.position;
   const double max_r2 = cfg_.max_range_m * cfg_.max_range_m;
   const float* xyz = scan.xyz_w.data();
+  VoxelKey last_key = 0;
+  std::size_t last_h = std::numeric_limits<std::size_t>::max();
   for (std::size_t i = 0; i < n; ++i) {
     const core::Vec3 p(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
     if (!p.allFinite()) {
@@ -207,17 +233,30 @@ void FrontierDetector::ObtainUpdatedPoints(const core::LidarScan& scan, const co
       continue;
     }
     const VoxelKey key = VoxelGridSpec::pack(idx);
-    std::size_t h = mix64(key) & mask;
-    while (cell_gen_[h] == gen_ && cells_[h].key != key) h = (h + 1) & mask;
-    ScanCell& c = cells_[h];
-    if (cell_gen_[h] != gen_) {
-      cell_gen_[h] = gen_;
-      c = ScanCell{key, 0, std::numeric_limits<float>::infinity(), {0, 0, 0}, {0, 0, 0, 0, 0, 0}};
-      cell_list_.push_back(static_cast<std::uint32_t>(h));
+    std::size_t h;
+    if (key == last_key && last_h != std::numeric_limits<std::size_t>::max()) {
+      h = last_h;  // consecutive returns of a ring often share a voxel
+    } else {
+      h = mix64(key) & mask;
+      while (cell_gen_[h] == gen_ && cells_[h].key != key) h = (h + 1) & mask;
+      if (cell_gen_[h] != gen_) {
+        if (2 * (cell_list_.size() + 1) > cells_.size()) {
+          growCells(2 * cells_.size());
+          mask = cells_.size() - 1;
+          h = mix64(key) & mask;
+          while (cell_gen_[h] == gen_) h = (h + 1) & mask;
+        }
+        cell_gen_[h] = gen_;
+        cells_[h] = ScanCell{key, 0, std::numeric_limits<float>::infinity(), {0, 0, 0}, {0, 0, 0, 0, 0, 0}};
+        cell_list_.push_back(static_cast<std::uint32_t>(h));
+      }
+      last_key = key;
+      last_h = h;
     }
-    const core::Vec3 d = p - spec_.center(idx);
+    ScanCell& c = cells_[h];
+    const core::Vec3f d = (p - spec_.center(idx)).cast<float>();
     ++c.count;
-    c.min_range = std::min(c.min_range, static_cast<float>(std::sqrt(r2)));
+    c.min_r2 = std::min(c.min_r2, static_cast<float>(r2));
     c.s[0] += d.x(); c.s[1] += d.y(); c.s[2] += d.z();
     c.ss[0] += d.x() * d.x(); c.ss[1] += d.x() * d.y(); c.ss[2] += d.x() * d.z();
     c.ss[3] += d.y() * d.y(); c.ss[4] += d.y() * d.z(); c.ss[5] += d.z() * d.z();
@@ -227,14 +266,18 @@ void FrontierDetector::ObtainUpdatedPoints(const core::LidarScan& scan, const co
   upd_old_.clear();
   st.scan_voxels = cell_list_.size();
   const int refine_until = 3 * cfg_.normal_min_points;
-  for (const std::uint32_t h : cell_list_) {
-    const ScanCell& c = cells_[h];
-    auto [v, inserted] = obs_.emplace(c.key);
+  // Insert first, then take pointers: an insert moves the voxels of its block.
+  inserted_.resize(cell_list_.size());
+  for (std::size_t i = 0; i < cell_list_.size(); ++i) inserted_[i] = obs_.emplace(cells_[cell_list_[i]].key).second ? 1 : 0;
+  for (std::size_t i = 0; i < cell_list_.size(); ++i) {
+    const ScanCell& c = cells_[cell_list_[i]];
+    ObsVoxel* v = obs_.find(c.key);
+    const bool inserted = inserted_[i] != 0;
     if (!inserted && v->wellObserved()) {
       ++st.skipped_well_observed;
       continue;
     }
-    const ScanVoxel sv{c.key, v, spec_.center(c.key), static_cast<double>(c.min_range), static_cast<int>(c.count)};
+    const ScanVoxel sv{c.key, v, spec_.center(c.key), std::sqrt(static_cast<double>(c.min_r2)), static_cast<int>(c.count)};
     if (inserted) {
       // A voxel re-entering the window may already be held by L_clu or the pending pool.
       if (auto it = owner_.find(c.key); it != owner_.end()) {
@@ -279,7 +322,7 @@ void FrontierDetector::estimateNormal(const ScanVoxel& sv, const core::Vec3& sen
   const core::Vec3 to_sensor = (sensor_pos - sv.center).normalized();
   const int support = static_cast<int>(n);
   if (support < cfg_.normal_min_points) {
-    if (v.normal_support == 0) v.normal = to_sensor.cast<float>();  // fallback: face the sensor
+    if (v.normal_support == 0) v.setNormal(to_sensor);  // fallback: face the sensor
     return;
   }
   if (support <= v.normal_support) return;
@@ -291,7 +334,7 @@ void FrontierDetector::estimateNormal(const ScanVoxel& sv, const core::Vec3& sen
   if (!normal.allFinite() || normal.norm() < 0.5) return;
   normal.normalize();
   if (normal.dot(to_sensor) < 0) normal = -normal;
-  v.normal = normal.cast<float>();
+  v.setNormal(normal);
   v.normal_support = static_cast<std::uint8_t>(std::min(support, 255));
 }
 
@@ -306,15 +349,13 @@ void FrontierDetector::UpdateObservationbyCur(const SensorPoses& cur, FrontierSt
     ObsVoxel& v = *sv.obs;
     // LiDAR: the point was measured, so it is in the LiDAR's FoV and visible; only the range
     // decides (the nearest return inside the voxel).
-    v.lidar_dist_m = std::min(v.lidar_dist_m, static_cast<float>(sv.min_range));
     if (sv.min_range <= r_lidar) v.lidar = Quality::kGood;
     // Camera: FoV + range at the current camera pose, and the facing constraint.
     double d_cam = 0;
     const bool in_fov = camera_model_.inFovAndRange(cur.camera, sv.center, &d_cam);
-    const core::Vec3 n = v.normal.cast<double>();
+    const core::Vec3 n = v.normal();
     if (in_fov && camera_model_.facing(cur.camera.position, sv.center, n)) {
       v.camera = Quality::kGood;
-      v.camera_dist_m = std::min(v.camera_dist_m, static_cast<float>(d_cam));
     }
     if (!v.wellObserved()) rem_.push_back(i);
   }
@@ -355,7 +396,7 @@ bool FrontierDetector::SearchLocalHistory(const core::Vec3& p_w, const ObsVoxel&
 bool FrontierDetector::UpdateObservationbyHis(const core::Vec3& p_w, ObsVoxel& v,
                                               const std::vector<std::uint32_t>& nbr,
                                               const core::OccupancyQuery& grid, FrontierStats& st) const {
-  const core::Vec3 n = v.normal.cast<double>();
+  const core::Vec3 n = v.normal();
   int raycasts = 0;
   bool improved = false;
   auto visible = [&](const core::Vec3& sensor_pos) {
@@ -382,18 +423,16 @@ bool FrontierDetector::UpdateObservationbyHis(const core::Vec3& p_w, ObsVoxel& v
     const bool same_origin = (ps.lidar.position - ps.camera.position).squaredNorm() < 1e-12;
     if (same_origin) {
       if (!visible(ps.lidar.position)) continue;
-      if (ok_l) { v.lidar = Quality::kGood; v.lidar_dist_m = std::min(v.lidar_dist_m, static_cast<float>(d_l)); }
-      if (ok_c) { v.camera = Quality::kGood; v.camera_dist_m = std::min(v.camera_dist_m, static_cast<float>(d_c)); }
+      if (ok_l) v.lidar = Quality::kGood;
+      if (ok_c) v.camera = Quality::kGood;
       improved = true;
     } else {
       if (ok_l && visible(ps.lidar.position)) {
         v.lidar = Quality::kGood;
-        v.lidar_dist_m = std::min(v.lidar_dist_m, static_cast<float>(d_l));
         improved = true;
       }
       if (ok_c && raycasts < cfg_.max_history_raycasts && visible(ps.camera.position)) {
         v.camera = Quality::kGood;
-        v.camera_dist_m = std::min(v.camera_dist_m, static_cast<float>(d_c));
         improved = true;
       }
     }
@@ -434,7 +473,7 @@ core::Aabb FrontierDetector::ObtainUpdateFrontier(FrontierStats& st) {
     }
     v.recorded = tier;
     if (tier != FrontierTier::kNone) {
-      frt_.push_back(FrtVoxel{sv.key, sv.center, v.normal.cast<double>(), tier});
+      frt_.push_back(FrtVoxel{sv.key, sv.center, v.normal(), tier});
       b_upd.extend(sv.center);
     }
   }
@@ -567,7 +606,7 @@ void FrontierDetector::GrowClustersInPlace(FrontierStats& st) {
       const Cluster& c = clusters_.at(it->second);
       if (c.fc.type != toType(f.tier)) continue;
       const ObsVoxel* nv = obs_.find(nk);
-      const core::Vec3 nn = nv != nullptr ? core::Vec3(nv->normal.cast<double>()) : c.fc.normal_w;
+      const core::Vec3 nn = nv != nullptr ? nv->normal() : c.fc.normal_w;
       const double d = cfg_.cluster_lambda1 * (f.center - spec_.center(nk)).norm() - cfg_.cluster_lambda2 * f.normal.dot(nn);
       if (d > cfg_.cluster_threshold || f.normal.dot(c.fc.normal_w) < cos_dev ||
           (f.center - c.fc.centroid_w).squaredNorm() > ext2) {
@@ -617,7 +656,7 @@ bool FrontierDetector::surfaceInGrid(const core::Vec3& c, const core::OccupancyQ
 
 bool FrontierDetector::evaluateCurrentWithRaycast(const SensorPoses& cur, const core::Vec3& c, ObsVoxel& v,
                                                   const core::OccupancyQuery& grid) const {
-  const core::Vec3 n = v.normal.cast<double>();
+  const core::Vec3 n = v.normal();
   double d_l = 0, d_c = 0;
   const bool ok_l = v.lidar != Quality::kGood && lidar_model_.inFovAndRange(cur.lidar, c, &d_l) &&
                     lidar_model_.facing(cur.lidar.position, c, n);
@@ -633,13 +672,11 @@ bool FrontierDetector::evaluateCurrentWithRaycast(const SensorPoses& cur, const 
   bool improved = false;
   if (ok_l && visible(cur.lidar.position)) {
     v.lidar = Quality::kGood;
-    v.lidar_dist_m = std::min(v.lidar_dist_m, static_cast<float>(d_l));
     improved = true;
   }
   const bool same_origin = (cur.lidar.position - cur.camera.position).squaredNorm() < 1e-12;
   if (ok_c && ((same_origin && ok_l) ? improved : visible(cur.camera.position))) {
     v.camera = Quality::kGood;
-    v.camera_dist_m = std::min(v.camera_dist_m, static_cast<float>(d_c));
     improved = true;
   }
   return improved;
@@ -844,6 +881,38 @@ core::FrontierClusterDelta FrontierDetector::fullState(core::TimeNs stamp_ns) co
   for (const auto& [id, c] : clusters_) d.changed.push_back(c.fc);
   d.total_clusters = static_cast<std::uint32_t>(clusters_.size());
   return d;
+}
+
+void FrontierDetector::restoreState(const core::FrontierClusterDelta& state) {
+  if (processed_scan_) throw std::logic_error("FrontierDetector::restoreState: scans were already processed");
+  if (!state.full_state) throw std::invalid_argument("FrontierDetector::restoreState: not a full state (full_state = false)");
+  std::map<std::uint32_t, Cluster> clusters;
+  std::unordered_map<VoxelKey, std::uint32_t> owner;
+  std::uint32_t max_id = 0;
+  for (const core::FrontierCluster& fc : state.changed) {
+    if (fc.id == 0 || clusters.count(fc.id) != 0)
+      throw std::invalid_argument("FrontierDetector::restoreState: cluster id " + std::to_string(fc.id) + " is 0 or repeated");
+    if (fc.voxels_w.size() % 3 != 0 || fc.normals_w.size() != fc.voxels_w.size())
+      throw std::invalid_argument("FrontierDetector::restoreState: cluster " + std::to_string(fc.id) +
+                                  " has voxel/normal arrays of mismatched length");
+    Cluster c;
+    c.fc = fc;
+    for (std::size_t i = 0; i < fc.size(); ++i) {
+      const core::Vec3 p = clusterVoxel(fc, i);
+      if (!p.allFinite()) throw std::invalid_argument("FrontierDetector::restoreState: cluster " + std::to_string(fc.id) + " holds a non-finite voxel");
+      const VoxelKey k = VoxelGridSpec::pack(spec_.index(p));
+      c.keys.push_back(k);
+      owner[k] = fc.id;
+    }
+    max_id = std::max(max_id, fc.id);
+    clusters.emplace(fc.id, std::move(c));
+  }
+  clusters_ = std::move(clusters);
+  owner_ = std::move(owner);
+  pending_.clear();
+  next_cluster_id_ = std::max(next_cluster_id_, max_id + 1);
+  version_ = std::max(version_, state.version);
+  seq_ = std::max(seq_, state.seq);
 }
 
 const core::FrontierCluster* FrontierDetector::cluster(std::uint32_t id) const {

@@ -70,7 +70,7 @@ TEST(FrontierDetector, WallAt3mIsNotAFrontier) {
   EXPECT_EQ(up.stats.remaining_after_current, 0u);
   EXPECT_EQ(det.clusterCount(), 0u);
   EXPECT_TRUE(up.delta.changed.empty());
-  for (const auto& [k, v] : det.observationMap().voxels()) EXPECT_TRUE(v.wellObserved());
+  det.observationMap().forEach([](VoxelKey, const ObsVoxel& v) { EXPECT_TRUE(v.wellObserved()); });
 }
 
 TEST(FrontierDetector, WallAt8mIsACameraFrontier) {
@@ -414,6 +414,47 @@ TEST(FrontierDetector, GlobalVariantMatchesLocalOnSmallStaticScene) {
   ASSERT_GT(lv.size(), 50u);
   EXPECT_EQ(lv, gv);
   EXPECT_EQ(local.clusterCount(), global.clusterCount());
+}
+
+TEST(FrontierDetector, RestoreStateKeepsClustersAndContinuesIds) {
+  // A wall at 12.5 m leaves LiDAR frontier clusters; a restarted detector restored from the
+  // full state holds the same clusters, and clusters it creates later get fresh ids.
+  WallScene s(12.5);
+  FrontierDetector det(FrontierConfig{});
+  det.processScan(generateScan(s.world, at(0, 0), ScanPattern{}), s.world);
+  ASSERT_GT(det.clusterCount(), 0u);
+  const core::FrontierClusterDelta state = det.fullState(1);
+  FrontierDetector restarted(FrontierConfig{});
+  restarted.restoreState(state);
+  EXPECT_EQ(restarted.clusterIds(), det.clusterIds());
+  EXPECT_EQ(clusterVoxels(restarted), clusterVoxels(det));
+  EXPECT_EQ(restarted.version(), det.version());
+  const auto ids = det.clusterIds();
+  const std::uint32_t max_id = *std::max_element(ids.begin(), ids.end());
+  // A second wall seen from a new pose: new clusters, all with ids above the restored ones.
+  SyntheticWorld w2{box(Vec3(-20, -5, 0), Vec3(16, 5, 4))};
+  w2.addBox(Vec3(-12.7, -2, 0.5), Vec3(-12.5, 2, 3.0));
+  const auto up = restarted.processScan(generateScan(w2, at(0, 0, M_PI), ScanPattern{}), w2);
+  std::size_t fresh = 0;
+  for (const auto& c : up.delta.changed) {
+    if (std::find(ids.begin(), ids.end(), c.id) == ids.end()) {
+      EXPECT_GT(c.id, max_id);
+      ++fresh;
+    }
+  }
+  EXPECT_GT(fresh, 0u);
+  // Only before the first scan; only a well-formed full state.
+  EXPECT_THROW(restarted.restoreState(state), std::logic_error);
+  FrontierDetector fresh_det(FrontierConfig{});
+  core::FrontierClusterDelta bad = state;
+  bad.full_state = false;
+  EXPECT_THROW(fresh_det.restoreState(bad), std::invalid_argument);
+  bad = state;
+  bad.changed.front().normals_w.pop_back();
+  EXPECT_THROW(fresh_det.restoreState(bad), std::invalid_argument);
+  bad = state;
+  bad.changed.push_back(bad.changed.front());
+  EXPECT_THROW(fresh_det.restoreState(bad), std::invalid_argument);
 }
 
 }  // namespace

@@ -93,6 +93,12 @@ class FrontierDetector {
 
   // Every live cluster (full_state = true) for keyframes and late joiners.
   [[nodiscard]] core::FrontierClusterDelta fullState(core::TimeNs stamp_ns) const;
+  // Takes over L_clu from a full state (a restarted node's own last frontier/clusters_state):
+  // clusters keep their ids, new ids continue after the largest, the version goes on. Only
+  // before the first scan (throws std::logic_error after; std::invalid_argument when `state`
+  // is not a full state or holds a malformed cluster). M_obs and the history start empty: the
+  // voxels of a restored cluster rejoin it when they are observed again.
+  void restoreState(const core::FrontierClusterDelta& state);
 
   [[nodiscard]] FrontierMemory memory() const;
   [[nodiscard]] const FrontierConfig& config() const { return cfg_; }
@@ -108,7 +114,7 @@ class FrontierDetector {
  private:
   struct ScanVoxel {           // one voxel of the current scan
     VoxelKey key;
-    ObsVoxel* obs;             // its M_obs entry (node pointers stay valid until prune())
+    ObsVoxel* obs;             // its M_obs entry (valid until the next emplace/prune: set after all inserts)
     core::Vec3 center;
     double min_range;          // nearest point of the scan in the voxel (m)
     int count;
@@ -170,17 +176,19 @@ class FrontierDetector {
   std::uint32_t next_cluster_id_ = 1;
   std::uint64_t version_ = 0;
   std::uint32_t seq_ = 0;
+  bool processed_scan_ = false;
   std::optional<core::Aabb> last_window_;
   std::optional<core::Pose> last_nearby_check_;
 
   // Per-scan scratch (kept to avoid reallocations).
-  struct ScanCell {
+  struct ScanCell {  // 56 bytes: the table of a scan's ~2-4k voxels stays in L2
     VoxelKey key;
     std::uint32_t count;
-    float min_range;
-    double s[3];   // sum of (p - centre)
-    double ss[6];  // sum of outer products of (p - centre): xx xy xz yy yz zz
+    float min_r2;  // squared range of the nearest point (m^2)
+    float s[3];    // sum of (p - centre) (|p - centre| <= 0.18 m: float is ample)
+    float ss[6];   // sum of outer products of (p - centre): xx xy xz yy yz zz
   };
+  void growCells(std::size_t cap);
   std::vector<core::Vec3i> offsets_;                     // clustering neighbourhood (voxel offsets)
   std::vector<ScanCell> cells_;                          // open-addressing table of the scan
   std::vector<std::uint32_t> cell_gen_;
@@ -189,6 +197,7 @@ class FrontierDetector {
   std::vector<ScanVoxel> upd_;                           // P_upd
   std::vector<ScanVoxel> nearby_changed_;                // voxels changed by RecheckNearbyClusters
   std::vector<std::uint8_t> upd_old_;                    // S_old membership per P_upd entry
+  std::vector<std::uint8_t> inserted_;                   // per scan cell: new in M_obs (ObtainUpdatedPoints scratch)
   std::vector<std::size_t> rem_;                         // P_rem (indices into upd_)
   std::vector<FrtVoxel> frt_;                            // P_frt (+ P_old)
   std::vector<FrtVoxel> box_;                            // P_box

@@ -3,10 +3,14 @@
 // 0.2 m voxel id to the voxel's LiDAR and camera observation state. In F_local it holds
 // only voxels inside the sliding window (prune() drops the rest when the window moves);
 // in F_global it is never pruned.
+#include <algorithm>
+#include <bit>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "slider/core/geometry.h"
 
@@ -56,45 +60,66 @@ enum class Quality : std::uint8_t {
   kFrontier = 2,  // judged insufficient by the current pose and the history: a frontier
 };
 
+// 12 bytes. The unit normal is stored as three signed bytes (x 127: < 0.5 deg error, far
+// below the clustering and facing thresholds); normal() returns it renormalised.
 struct ObsVoxel {
-  core::Vec3f normal = core::Vec3f::UnitZ();  // unit surface normal, oriented towards the sensor
-  float lidar_dist_m = kNever;   // best (smallest) LiDAR observation distance so far (m)
-  float camera_dist_m = kNever;  // best camera observation distance (in FoV, visible) so far (m)
   std::uint32_t hist_checked = 0;  // history poses [0, hist_checked) already tested for this voxel
+  std::int8_t n8[3] = {0, 0, 127};  // unit surface normal x 127, oriented towards the sensor
   Quality lidar = Quality::kPoor;
   Quality camera = Quality::kPoor;
   std::uint8_t normal_support = 0;  // scan points behind the normal estimate (saturates at 255)
   FrontierTier recorded = FrontierTier::kNone;  // tier under which L_clu / pending holds it
-  static constexpr float kNever = std::numeric_limits<float>::infinity();
   [[nodiscard]] bool wellObserved() const { return lidar == Quality::kGood && camera == Quality::kGood; }
+  [[nodiscard]] core::Vec3 normal() const {
+    const core::Vec3 v(n8[0], n8[1], n8[2]);
+    const double len = v.norm();
+    return len > 0.0 ? core::Vec3(v / len) : core::Vec3::UnitZ();
+  }
+  void setNormal(const core::Vec3& n) {
+    for (int k = 0; k < 3; ++k) n8[k] = static_cast<std::int8_t>(std::lround(std::clamp(n[k], -1.0, 1.0) * 127.0));
+  }
 };
+static_assert(sizeof(ObsVoxel) == 12);
 
+// The map: a hash of 4x4x4-voxel blocks (0.8 m at 0.2 m); each block holds a 64-bit mask of
+// the voxels present and their ObsVoxels packed in mask order, so a voxel costs its 12 bytes
+// plus a share of its block (observed voxels lie on surfaces: ~10-30 per block). About 4x
+// less memory than one hash node per voxel, and lookups touch one small block table.
+// Pointers returned by find()/emplace() stay valid until the next emplace() or prune().
 class ObservationMap {
  public:
-  using Map = std::unordered_map<VoxelKey, ObsVoxel>;
-
-  ObsVoxel* find(VoxelKey key) {
-    auto it = map_.find(key);
-    return it == map_.end() ? nullptr : &it->second;
-  }
-  [[nodiscard]] const ObsVoxel* find(VoxelKey key) const {
-    auto it = map_.find(key);
-    return it == map_.end() ? nullptr : &it->second;
-  }
-  // Inserts a default voxel if absent; returns it and whether it was inserted.
-  std::pair<ObsVoxel*, bool> emplace(VoxelKey key) {
-    auto [it, inserted] = map_.try_emplace(key);
-    return {&it->second, inserted};
-  }
+  ObsVoxel* find(VoxelKey key);
+  [[nodiscard]] const ObsVoxel* find(VoxelKey key) const;
+  // Inserts a default voxel if absent; returns it and whether it was inserted. Invalidates
+  // pointers previously returned (for voxels of the same block).
+  std::pair<ObsVoxel*, bool> emplace(VoxelKey key);
   // Removes every voxel whose centre lies outside `bounds`; returns how many were removed.
   std::size_t prune(const core::Aabb& bounds, const VoxelGridSpec& spec);
-  [[nodiscard]] std::size_t size() const { return map_.size(); }
-  [[nodiscard]] const Map& voxels() const { return map_; }
-  // Heap bytes: nodes (key + value + next pointer + cached hash, rounded) and the bucket array.
+  [[nodiscard]] std::size_t size() const { return size_; }
+  // f(VoxelKey, const ObsVoxel&) for every voxel, in no particular order.
+  template <class F>
+  void forEach(F&& f) const {
+    for (const auto& [bkey, b] : blocks_) {
+      std::uint64_t m = b.mask;
+      for (std::size_t r = 0; m != 0; ++r, m &= m - 1) f(voxelKey(bkey, std::countr_zero(m)), b.voxels[r]);
+    }
+  }
+  // Heap bytes: block nodes (key, mask, vector header, next pointer, malloc header), the bucket
+  // array and every block's voxel array at its capacity.
   [[nodiscard]] std::size_t memoryBytes() const;
 
  private:
-  Map map_;
+  struct Block {
+    std::uint64_t mask = 0;
+    std::vector<ObsVoxel> voxels;  // one per set mask bit, in bit order
+  };
+  static VoxelKey blockKey(VoxelKey key);
+  static int bitOf(VoxelKey key);
+  static VoxelKey voxelKey(VoxelKey block_key, int bit);
+  static int rank(std::uint64_t mask, int bit) { return std::popcount(mask & ((std::uint64_t{1} << bit) - 1)); }
+
+  std::unordered_map<VoxelKey, Block> blocks_;
+  std::size_t size_ = 0;
 };
 
 }  // namespace slider::frontier
