@@ -71,7 +71,11 @@ launch() {
 trap 'echo "companion: interrupted, stopping"; stop_all "$logdir"; exit 130' INT TERM
 
 echo "companion: ${onboard[*]}$([ $with_sim -eq 1 ] && echo " + sim") mode=$mode domain=$domain dds=$CYCLONEDDS_URI -> $logdir"
-for c in "${onboard[@]}"; do launch "$c"; done
+# frontier checkpoints L_clu into the run's state/ folder: a supervisor restart resumes from it.
+mkdir -p "$run_dir/state"
+for c in "${onboard[@]}"; do
+  if [ "$c" = frontier ]; then launch frontier --set "frontier.checkpoint.file=$run_dir/state/frontier.fcrec"; else launch "$c"; fi
+done
 if [ $with_sim -eq 1 ]; then
   participants=$(IFS=,; echo "${onboard[*]}")
   sim_sets=()
