@@ -69,12 +69,10 @@ void PoseHistory::radiusSearch(const core::Vec3& p_w, double radius_m, std::vect
 
 std::size_t PoseHistory::treeMemoryBytes() const {
   std::size_t bytes = positions_.capacity() * sizeof(core::Vec3f);
-  // Each sub-tree: its node pool plus its index array. usedMemory() is not const in
-  // nanoflann 1.4.3 although it only reads.
-  using Index = std::remove_cvref_t<decltype(tree_->index.getAllIndices().front())>;
+  // Each sub-tree: its node pool and its own index array. (nanoflann's usedMemory() adds the
+  // whole dataset's point count for every sub-tree, which over-counted T_hist ~5x.)
   for (const auto& idx : tree_->index.getAllIndices()) {
-    auto& m = const_cast<Index&>(idx);
-    bytes += m.usedMemory(m);
+    bytes += idx.pool.usedMemory + idx.pool.wastedMemory + idx.vAcc.capacity() * sizeof(std::uint32_t);
   }
   bytes += positions_.capacity() * sizeof(int);  // treeIndex (one int per point)
   return bytes;

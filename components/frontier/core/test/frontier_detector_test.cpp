@@ -1,6 +1,7 @@
 // Unit tests of the history-aware frontier detector on synthetic scenes (no DDS).
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <map>
 #include <set>
 
@@ -414,6 +415,23 @@ TEST(FrontierDetector, GlobalVariantMatchesLocalOnSmallStaticScene) {
   ASSERT_GT(lv.size(), 50u);
   EXPECT_EQ(lv, gv);
   EXPECT_EQ(local.clusterCount(), global.clusterCount());
+}
+
+TEST(PoseHistory, MemoryCountsEachPoseOnce) {
+  // 13k poses (a 2.6 km flight at 0.2 m): positions, the sub-trees' index arrays and nodes,
+  // the tree index: at least 20 B per pose, and nowhere near the 117 B/pose that counting the
+  // whole dataset once per sub-tree reported.
+  PoseHistory h(0.2, 10.0);
+  for (int i = 0; i < 13000; ++i) h.maybeAppend(at(0.25 * i * std::cos(i * 1e-3), 0.25 * i * std::sin(i * 1e-3)));
+  ASSERT_EQ(h.size(), 13000u);
+  const double per_pose = static_cast<double>(h.treeMemoryBytes()) / 13000.0;
+  std::cout << "T_hist bytes per pose: " << per_pose << std::endl;
+  EXPECT_GE(per_pose, 20.0);
+  EXPECT_LE(per_pose, 60.0);
+  std::vector<std::uint32_t> near;
+  h.radiusSearch(h.position(6000), 1.0, near);
+  EXPECT_FALSE(near.empty());
+  EXPECT_EQ(near.front(), 6000u);
 }
 
 TEST(FrontierDetector, RestoreStateKeepsClustersAndContinuesIds) {
