@@ -4,7 +4,7 @@ sliding_map:
   window_size_m: [30, 30, 8]   # m per axis, >= resolution; odd cell count 2*round(s/(2*res))+1
   inflation_radius_m: 0.3      # m, [0, 2.4] and <= 25 cells: robot radius
   slide_threshold_m: 1.0       # m, (0, half the smallest window edge]: re-centre distance
-  hits_to_occupy: 1            # scans, [1, 15]: hits before a cell is occupied (2 -> 1: the sim LiDAR has Gaussian noise, no outliers; surfaces below the sensor get one grazing hit; seed 1, 200 s: forest coverage 29 -> 37 %, garage no longer stuck after a collision; raise it for a real sensor with spurious returns)
+  hits_to_occupy: 2            # scans, [1, 15]: hits before a cell is occupied (1 measured on seed 1: forest 200 s coverage 29 -> 37 %, but campus 4 collisions in 67 s vs 0 in 200 s with 2: kept at 2)
   misses_to_clear: 0           # scans, [0, 16]: 0 = no raycasting (cells leave only by sliding)
   min_range_m: 0.2             # m, [0, max_range_m): closer returns are dropped
   max_range_m: 13.0            # m, (0, 200]: farther returns are dropped

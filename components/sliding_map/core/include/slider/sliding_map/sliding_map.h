@@ -28,7 +28,7 @@ struct SlidingMapConfig {
   double inflation_radius_m = 0.3;      // robot radius (m), [0, 2.4] and <= 25 cells
   double slide_threshold_m = 1.0;       // re-centre when the robot is farther than this from the
                                         // window centre (m), (0, half the smallest window edge]
-  int hits_to_occupy = 1;               // scans that must hit a cell before it is occupied, [1, 15] (see config/sliding_map.yaml)
+  int hits_to_occupy = 2;               // scans that must hit a cell before it is occupied, [1, 15]
   int misses_to_clear = 0;              // 0: no raycasting, cells leave only by sliding (default;
                                         // see README for the measured cost). > 0: a cell hit to
                                         // saturation is cleared after this many scans whose rays
