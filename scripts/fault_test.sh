@@ -5,13 +5,15 @@
 #
 #   scripts/fault_test.sh [--components "sliding_map frontier viewpoint topology planner"]
 #       [--world forest] [--seed N] [--time-limit S] [--kill-at S] [--no-baseline] [--no-late-gs]
-#       [--bin DIR] [--config-dir DIR] [--out DIR] [--recovery-timeout S]
+#       [--bin DIR] [--config-dir DIR] [--out DIR] [--recovery-timeout S] [--all-targets]
 #   scripts/fault_test.sh --analyze <out>/fault-<date>-...   # re-run the checks on a finished suite
 #
 #   --time-limit S   mission time limit of every run (sim seconds, default 180)
 #   --kill-at S      kill when the simulator's clock reaches S sim seconds (default 40)
 #   --late-at S      start the late ground station at S sim seconds (default: --kill-at)
 #   --components ""  no kill run: only the baseline with the late ground station
+#   --all-targets    every run ends when all targets are found (the time limit is the bound)
+#                    and a kill run passes only if the mission found every target
 #   --config-dir DIR configs for every run (default: a copy of config/ taken at the start, in
 #                    the suite directory, so that edits during the suite do not change it)
 #   --bin DIR        binaries (default build/release/bin); slider_echo must print pid= and
@@ -45,7 +47,7 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 
 components="sliding_map frontier viewpoint topology planner"
 world=forest seed=1 time_limit=180 kill_at=40 late_at="" baseline=1 late_gs=1 bin="$ROOT/build/release/bin"
-out="$ROOT/runs" rec_timeout=300 analyze="" config_dir=""
+out="$ROOT/runs" rec_timeout=300 analyze="" config_dir="" all_targets=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --components) components=$2; shift 2 ;;
@@ -61,7 +63,8 @@ while [ $# -gt 0 ]; do
     --config-dir) config_dir=$(cd "$2" && pwd) || exit 2; shift 2 ;;
     --recovery-timeout) rec_timeout=$2; shift 2 ;;
     --analyze) analyze=$2; shift 2 ;;
-    -h|--help) sed -n '2,33p' "$0"; exit 0 ;;
+    --all-targets) all_targets=1; shift ;;
+    -h|--help) sed -n '2,35p' "$0"; exit 0 ;;
     *) echo "fault_test: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -155,9 +158,10 @@ run_mission() {
   local t_start
   t_start=$(now)
   start_bg "$suite/$name.run_sim.log" "$ROOT/launch_scripts/run_sim.sh" --world "$world" --seed "$seed" --no-camera \
-    --domain "$domain" --time-limit "$time_limit" --out "$suite" --run-id "$run_id"
+    --domain "$domain" --time-limit "$time_limit" --out "$suite" --run-id "$run_id" \
+    $([ $all_targets -eq 1 ] && echo --set ground_station.mission.end_on_all_targets_found=true)
   local sim_pg=$LAST_PID
-  { echo "run_dir=$run_dir"; echo "echo_log=$echo_log"; echo "victim=$victim"; echo "kill_at=$kill_at"; echo "domain=$domain"; echo "t_start=$t_start"; } >>"$env"
+  { echo "all_targets=$all_targets"; echo "run_dir=$run_dir"; echo "echo_log=$echo_log"; echo "victim=$victim"; echo "kill_at=$kill_at"; echo "domain=$domain"; echo "t_start=$t_start"; } >>"$env"
 
   # Wait until the mission is well under way.
   local deadline=$((SECONDS + 600)) st=""
@@ -405,6 +409,11 @@ for name in names:
                 check(rep["safety"]["coverage"] > cov_k + 0.005,
                       "coverage did not keep growing after the restart (%.4f at the kill, %.4f at the end)" % (cov_k, rep["safety"]["coverage"]))
             if tg_k is not None: check(r["targets_end"] >= tg_k, "targets went down")
+            if e.get("all_targets") == "1":
+                t2 = rep["table2"]
+                check(t2["targets_found_geometric"] == t2["targets_total"],
+                      "mission did not find every target after the restart (%d of %d by %s)" %
+                      (t2["targets_found_geometric"], t2["targets_total"], rep["mission"].get("end_reason")))
             traj = [p for p in ser["trajectory"] if p[0] >= tm]
             dist = sum(((b[1]-a[1])**2 + (b[2]-a[2])**2 + (b[3]-a[3])**2) ** 0.5 for a, b in zip(traj, traj[1:]))
             r["distance_after_kill_m"] = round(dist, 1)

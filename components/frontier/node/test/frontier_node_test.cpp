@@ -3,7 +3,10 @@
 // full state on frontier/clusters_state; SIGINT ends it with exit code 0.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
+#include <filesystem>
+#include <fstream>
 
 #include "bus.h"
 #include "process.h"
@@ -15,21 +18,12 @@ namespace {
 using namespace std::chrono_literals;
 using core::Vec3;
 
-TEST(FrontierNode, WallAt8mGivesCameraFrontierClusters) {
-  const std::string dir = tempDir("slider_frontier");
-  const std::uint32_t domain = randomDomain();
-  Process node = Process::spawn({"slider_frontier", "--set", "frontier.full_state_period_s=0.5"}, ddsEnv(domain),
-                                dir + "/frontier.log");
-  Bus bus(domain);
+// Feeds the node a map keyframe and one LiDAR scan of a wall at x = 8 m (camera frontiers).
+core::TimeNs feedWall(Bus& bus) {
   auto& map_w = bus.writer<msg::topics::MapUpdates>();
   auto& scan_w = bus.writer<msg::topics::LidarPoints>();
-  auto& deltas = bus.collect<msg::topics::FrontierClusters>();
-  auto& states = bus.collect<msg::topics::FrontierClustersState>();
-  ASSERT_TRUE(bus.spinUntil([&] { return scan_w.matchedReaders() > 0 && map_w.matchedReaders() > 0; }, 10s))
-      << readFile(dir + "/frontier.log");
+  EXPECT_TRUE(bus.spinUntil([&] { return scan_w.matchedReaders() > 0 && map_w.matchedReaders() > 0; }, 10s));
   bus.spinFor(300ms);
-
-  // World: a wall at x = 8 m. Map keyframe: its cells, window 30 x 30 x 8 m around the origin.
   frontier::testing::SyntheticWorld world(core::Aabb{Vec3(-15, -15, -4), Vec3(15, 15, 4)});
   world.addBox(Vec3(8.0, -2, 0.5), Vec3(8.2, 2, 3.0));
   const core::TimeNs stamp = 2'000'000'000;
@@ -46,9 +40,28 @@ TEST(FrontierNode, WallAt8mGivesCameraFrontierClusters) {
   map_w.write(kf);
   core::LidarScan scan = frontier::testing::generateScan(world, core::Pose::fromYaw(Vec3(0, 0, 1.5), 0.0),
                                                          frontier::testing::ScanPattern{}, stamp, 0);
-  ASSERT_GT(scan.size(), 100u);
+  EXPECT_GT(scan.size(), 100u);
   bus.spinFor(100ms);
   scan_w.write(scan);
+  return stamp;
+}
+
+std::vector<std::uint32_t> ids(const core::FrontierClusterDelta& d) {
+  std::vector<std::uint32_t> out;
+  for (const auto& c : d.changed) out.push_back(c.id);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(FrontierNode, WallAt8mGivesCameraFrontierClusters) {
+  const std::string dir = tempDir("slider_frontier");
+  const std::uint32_t domain = randomDomain();
+  Process node = Process::spawn({"slider_frontier", "--set", "frontier.full_state_period_s=0.5"}, ddsEnv(domain),
+                                dir + "/frontier.log");
+  Bus bus(domain);
+  auto& deltas = bus.collect<msg::topics::FrontierClusters>();
+  auto& states = bus.collect<msg::topics::FrontierClustersState>();
+  const core::TimeNs stamp = feedWall(bus);
 
   ASSERT_TRUE(bus.spinUntil([&] { return !deltas.empty(); }, 10s)) << readFile(dir + "/frontier.log");
   const core::FrontierClusterDelta& d = deltas.front();
@@ -64,6 +77,55 @@ TEST(FrontierNode, WallAt8mGivesCameraFrontierClusters) {
 
   node.signal(SIGINT);
   EXPECT_EQ(node.wait(5s), 0) << readFile(dir + "/frontier.log");
+}
+
+// kill -9, then a new process with the same checkpoint file: its first full state holds the
+// clusters of the killed one (same ids) before it has seen a single scan.
+TEST(FrontierNode, RestartAfterKillRestoresClustersFromTheCheckpoint) {
+  const std::string dir = tempDir("slider_frontier_ck");
+  const std::string ck = dir + "/frontier.fcrec";
+  const std::uint32_t domain = randomDomain();
+  const std::vector<std::string> argv{"slider_frontier", "--set", "frontier.full_state_period_s=0.5", "--set",
+                                      "frontier.checkpoint.file=" + ck, "--set", "frontier.checkpoint.period_s=0.2"};
+  Process first = Process::spawn(argv, ddsEnv(domain), dir + "/first.log");
+  Bus bus(domain);
+  auto& deltas = bus.collect<msg::topics::FrontierClusters>();
+  auto& states = bus.collect<msg::topics::FrontierClustersState>();
+  feedWall(bus);
+  ASSERT_TRUE(bus.spinUntil([&] { return !deltas.empty(); }, 10s)) << readFile(dir + "/first.log");
+  const std::vector<std::uint32_t> before = ids(deltas.front());
+  ASSERT_FALSE(before.empty());
+  ASSERT_TRUE(waitFor([&] { return std::filesystem::exists(ck); }, 5s)) << readFile(dir + "/first.log");
+  bus.spinFor(500ms);  // at least one checkpoint after the scan
+  first.signal(SIGKILL);
+  EXPECT_EQ(first.wait(5s), 128 + SIGKILL);
+
+  states.clear();
+  Process second = Process::spawn(argv, ddsEnv(domain), dir + "/second.log");
+  ASSERT_TRUE(bus.spinUntil([&] { return !states.empty(); }, 10s)) << readFile(dir + "/second.log");
+  EXPECT_EQ(ids(states.back()), before) << readFile(dir + "/second.log");
+  EXPECT_NE(readFile(dir + "/second.log").find("restored " + std::to_string(before.size()) + " clusters"), std::string::npos)
+      << readFile(dir + "/second.log");
+  second.signal(SIGINT);
+  EXPECT_EQ(second.wait(5s), 0) << readFile(dir + "/second.log");
+}
+
+// A corrupt checkpoint is reported with its file and line, and the node starts empty.
+TEST(FrontierNode, CorruptCheckpointIsReportedAndIgnored) {
+  const std::string dir = tempDir("slider_frontier_bad");
+  const std::string ck = dir + "/frontier.fcrec";
+  { std::ofstream(ck) << "SLIDER_FC_RECORDING 1\nstep 12 oops\n"; }
+  const std::uint32_t domain = randomDomain();
+  Process node = Process::spawn({"slider_frontier", "--set", "frontier.full_state_period_s=0.5", "--set",
+                                 "frontier.checkpoint.file=" + ck}, ddsEnv(domain), dir + "/frontier.log");
+  Bus bus(domain);
+  auto& states = bus.collect<msg::topics::FrontierClustersState>();
+  ASSERT_TRUE(bus.spinUntil([&] { return !states.empty(); }, 10s)) << readFile(dir + "/frontier.log");
+  EXPECT_TRUE(states.back().changed.empty());
+  const std::string log = readFile(dir + "/frontier.log");
+  EXPECT_NE(log.find("checkpoint not used, starting empty: " + ck + ":2:"), std::string::npos) << log;
+  node.signal(SIGINT);
+  EXPECT_EQ(node.wait(5s), 0) << log;
 }
 
 }  // namespace
