@@ -3,6 +3,9 @@
 #include <cmath>
 #include <deque>
 #include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 #include <optional>
 #include <string>
@@ -104,6 +107,42 @@ class FrontierNode {
       ctx_.stats().add("frontier.checkpoint_rejected");
       log::warn("frontier: checkpoint not used, starting empty: {}", e.what());
     }
+    restoreHistory();
+  }
+
+  // The history (T_hist / M_hist) only grows, so its checkpoint is append-only:
+  // <checkpoint.file>.hist, one pose per line "x y z qw qx qy qz". At start-up every complete
+  // line is restored; the file is cut after the last good line (a kill mid-write leaves a
+  // partial one), a malformed line is reported with file:line and ends the restore there.
+  void restoreHistory() {
+    const std::string path = checkpoint_file_ + ".hist";
+    std::ifstream is(path);
+    if (!is) return;
+    std::vector<core::Pose> poses;
+    std::string line;
+    std::uintmax_t good_bytes = 0;
+    for (int lineno = 1; std::getline(is, line); ++lineno) {
+      if (is.eof()) {  // no newline after it: cut short by a kill
+        log::warn("frontier: {}:{}: incomplete last line dropped", path, lineno);
+        break;
+      }
+      std::istringstream ls(line);
+      double x, y, z, qw, qx, qy, qz;
+      if (!(ls >> x >> y >> z >> qw >> qx >> qy >> qz)) {
+        ctx_.stats().add("frontier.checkpoint_rejected");
+        log::warn("frontier: {}:{}: malformed history pose, history restored up to the line before", path, lineno);
+        break;
+      }
+      poses.push_back(core::Pose{core::Vec3(x, y, z), core::Quat(qw, qx, qy, qz)});
+      good_bytes += line.size() + 1;
+    }
+    is.close();
+    std::error_code ec;
+    std::filesystem::resize_file(path, good_bytes, ec);
+    const std::size_t n = core_->restoreHistory(poses);
+    hist_written_ = core_->history().size();
+    ctx_.stats().add("frontier.restored_history_poses", n);
+    log::info("frontier: restored {} history poses from {}", n, path);
   }
 
   void writeCheckpoint(node::TimeNs now) {
@@ -114,6 +153,22 @@ class FrontierNode {
     viewpoint::RecordedStep step;
     step.delta = core_->fullState(last_stamp_ ? last_stamp_ : now);
     rec.steps.push_back(std::move(step));
+    const PoseHistory& h = core_->history();
+    if (h.size() > hist_written_) {
+      std::ofstream hs(checkpoint_file_ + ".hist", std::ios::app);
+      hs << std::setprecision(9);
+      for (std::size_t i = hist_written_; i < h.size(); ++i) {
+        const core::Vec3 p = h.position(static_cast<std::uint32_t>(i));
+        const core::Quat q = h.orientation(static_cast<std::uint32_t>(i));
+        hs << p.x() << ' ' << p.y() << ' ' << p.z() << ' ' << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << '\n';
+      }
+      hs.flush();
+      if (hs) {
+        hist_written_ = h.size();
+      } else {
+        ctx_.stats().add("frontier.checkpoint_failed");
+      }
+    }
     const std::string tmp = checkpoint_file_ + ".tmp";
     try {
       viewpoint::saveRecording(rec, tmp);
@@ -187,6 +242,7 @@ class FrontierNode {
   bool processed_any_ = false;
   std::string checkpoint_file_;
   double checkpoint_period_s_ = 5.0;
+  std::size_t hist_written_ = 0;  // history poses already in <checkpoint.file>.hist
 };
 
 }  // namespace slider::frontier

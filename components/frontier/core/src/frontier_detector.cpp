@@ -915,6 +915,13 @@ void FrontierDetector::restoreState(const core::FrontierClusterDelta& state) {
   seq_ = std::max(seq_, state.seq);
 }
 
+std::size_t FrontierDetector::restoreHistory(const std::vector<core::Pose>& poses) {
+  if (processed_scan_) throw std::logic_error("FrontierDetector::restoreHistory: scans were already processed");
+  std::size_t n = 0;
+  for (const core::Pose& p : poses) n += hist_.append(p) ? 1 : 0;
+  return n;
+}
+
 const core::FrontierCluster* FrontierDetector::cluster(std::uint32_t id) const {
   auto it = clusters_.find(id);
   return it == clusters_.end() ? nullptr : &it->second.fc;

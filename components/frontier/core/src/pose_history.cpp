@@ -42,14 +42,22 @@ bool PoseHistory::maybeAppend(const core::Pose& body_pose_w) {
       body_pose_w.orientation.norm() < 1e-6) {
     return false;
   }
-  const core::Quat q = body_pose_w.orientation.normalized();
   if (!positions_.empty()) {
+    const core::Quat q = body_pose_w.orientation.normalized();
     const double d = (positions_.back().cast<double>() - body_pose_w.position).norm();
     const double ang = q.angularDistance(orientations_.back().cast<double>());
     if (d < min_dist_m_ && ang < min_angle_rad_) return false;
   }
+  return append(body_pose_w);
+}
+
+bool PoseHistory::append(const core::Pose& body_pose_w) {
+  if (!body_pose_w.position.allFinite() || !body_pose_w.orientation.coeffs().allFinite() ||
+      body_pose_w.orientation.norm() < 1e-6) {
+    return false;
+  }
   positions_.push_back(body_pose_w.position.cast<float>());
-  orientations_.push_back(q.cast<float>());
+  orientations_.push_back(body_pose_w.orientation.normalized().cast<float>());
   const auto idx = static_cast<std::uint32_t>(positions_.size() - 1);
   tree_->index.addPoints(idx, idx);
   return true;

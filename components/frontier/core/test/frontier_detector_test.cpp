@@ -473,6 +473,13 @@ TEST(FrontierDetector, RestoreStateKeepsClustersAndContinuesIds) {
   bad = state;
   bad.changed.push_back(bad.changed.front());
   EXPECT_THROW(fresh_det.restoreState(bad), std::invalid_argument);
+  // History: saved poses are taken as they are (no spacing test), non-finite ones skipped;
+  // only before the first scan.
+  core::Pose nan_pose = at(1, 1);
+  nan_pose.position.x() = std::nan("");
+  EXPECT_EQ(fresh_det.restoreHistory({at(0, 0), at(0.05, 0), nan_pose}), 2u);
+  EXPECT_EQ(fresh_det.history().size(), 2u);
+  EXPECT_THROW(restarted.restoreHistory({at(0, 0)}), std::logic_error);
 }
 
 }  // namespace

@@ -106,15 +106,20 @@ TEST(FrontierNode, RestartAfterKillRestoresClustersFromTheCheckpoint) {
   EXPECT_EQ(ids(states.back()), before) << readFile(dir + "/second.log");
   EXPECT_NE(readFile(dir + "/second.log").find("restored " + std::to_string(before.size()) + " clusters"), std::string::npos)
       << readFile(dir + "/second.log");
+  // The history (one pose: the scan's) is restored from the append-only .hist file.
+  EXPECT_NE(readFile(dir + "/second.log").find("restored 1 history poses"), std::string::npos) << readFile(dir + "/second.log");
   second.signal(SIGINT);
   EXPECT_EQ(second.wait(5s), 0) << readFile(dir + "/second.log");
 }
 
-// A corrupt checkpoint is reported with its file and line, and the node starts empty.
+// A corrupt checkpoint is reported with its file and line, and the node starts empty; a
+// history file cut mid-line keeps its complete lines and is truncated after them.
 TEST(FrontierNode, CorruptCheckpointIsReportedAndIgnored) {
   const std::string dir = tempDir("slider_frontier_bad");
   const std::string ck = dir + "/frontier.fcrec";
   { std::ofstream(ck) << "SLIDER_FC_RECORDING 1\nstep 12 oops\n"; }
+  const std::string good = "0 0 1.5 1 0 0 0\n1 0 1.5 1 0 0 0\n";
+  { std::ofstream(ck + ".hist") << good << "2 0 1."; }
   const std::uint32_t domain = randomDomain();
   Process node = Process::spawn({"slider_frontier", "--set", "frontier.full_state_period_s=0.5", "--set",
                                  "frontier.checkpoint.file=" + ck}, ddsEnv(domain), dir + "/frontier.log");
@@ -124,6 +129,9 @@ TEST(FrontierNode, CorruptCheckpointIsReportedAndIgnored) {
   EXPECT_TRUE(states.back().changed.empty());
   const std::string log = readFile(dir + "/frontier.log");
   EXPECT_NE(log.find("checkpoint not used, starting empty: " + ck + ":2:"), std::string::npos) << log;
+  EXPECT_NE(log.find(ck + ".hist:3: incomplete last line dropped"), std::string::npos) << log;
+  EXPECT_NE(log.find("restored 2 history poses"), std::string::npos) << log;
+  EXPECT_EQ(readFile(ck + ".hist"), good);
   node.signal(SIGINT);
   EXPECT_EQ(node.wait(5s), 0) << log;
 }

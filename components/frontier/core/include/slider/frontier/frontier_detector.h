@@ -99,6 +99,9 @@ class FrontierDetector {
   // is not a full state or holds a malformed cluster). M_obs and the history start empty: the
   // voxels of a restored cluster rejoin it when they are observed again.
   void restoreState(const core::FrontierClusterDelta& state);
+  // Appends saved history poses (T_hist / M_hist, in their original order) before the first
+  // scan (std::logic_error after); returns how many were taken (non-finite ones are skipped).
+  std::size_t restoreHistory(const std::vector<core::Pose>& poses);
 
   [[nodiscard]] FrontierMemory memory() const;
   [[nodiscard]] const FrontierConfig& config() const { return cfg_; }

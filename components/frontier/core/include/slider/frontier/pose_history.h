@@ -26,6 +26,9 @@ class PoseHistory {
   // Appends body_pose_w if it is far enough (distance or rotation) from the last stored pose.
   // Returns true when appended. Non-finite poses are rejected (returns false).
   bool maybeAppend(const core::Pose& body_pose_w);
+  // Appends without the distance / rotation test (restoring a saved history). Non-finite
+  // poses are rejected (returns false).
+  bool append(const core::Pose& body_pose_w);
 
   // Indices of stored poses within radius_m of p_w, nearest first.
   void radiusSearch(const core::Vec3& p_w, double radius_m, std::vector<std::uint32_t>& out) const;
