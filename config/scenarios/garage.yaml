@@ -1,4 +1,11 @@
-# Garage (192x156x4 m): the defaults (30x30x8 m window, 4 m flight band) fit.
+# Garage (192x156x4 m): the default 30x30x8 m window and flight band fit.
 sim:
   world:
     kind: garage
+# Viewpoints above the parked cars (roofs <= 1.7 m + 0.3 m robot radius): the LiDAR sees
+# nothing below -7 deg, so descending to a lower viewpoint dropped the robot onto roofs it
+# had never seen (seed 1: collisions at 74 s and 155 s with 0.5 m; none in the first 300 s
+# with 2.1 m, 689 m flown). The camera (+-50 deg) still sees tags down to 0.6 m from there.
+viewpoint:
+  template:
+    min_height_m: 2.1
