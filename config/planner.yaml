@@ -8,8 +8,8 @@ planner:
   progress_min_m: 0.5           # m, [0.01, 10]
   fly_through: false            # true: reference goes on past the goal to the next viewpoint (forest seed 1, 200 s: 1.38 m/s vs 1.85 m/s without: off)
   flight_band:                  # robot-centre height band (m, world z): the planner treats space outside it as obstacle
-    min_z_m: 0.5                # m, [-1e4, 1e4]: the LiDAR (-7 deg) does not see the floor under the robot (garage seed 1 sagged to z 0.18 m without it)
-    max_z_m: 3.5                # m, > min_z_m (matches viewpoint.template.min/max_height_m)
+    min_z_m: -10000.0           # m, [-1e4, 1e4]: off by default; garage and campus scenarios set 0.5 (the LiDAR, -7 deg, does not see the floor under the robot: garage seed 1 sank to z 0.18 m without it)
+    max_z_m: 10000.0            # m, > min_z_m
   limits:
     v_max: 5.0                  # m/s, [0.1, 20]
     a_max: 5.0                  # m/s^2, [0.1, 30]
@@ -27,4 +27,5 @@ planner:
     astar_resolution_m: 0.2     # m, [0.05, 2]: guide path A* cell size
     corridor_max_grow_m: 2.0    # m, [0.1, 20]: box growth beyond its seed per side
     yaw_view_dist_m: 3.0        # m, [0, 100]: turn to the goal yaw within this distance
+    escape_never_deeper: false  # true: escaping an inflated start never goes deeper into the layer (on in garage/campus; forest seed 1 with band + this: 16th target at 1068 s and a branch hit at 987 s, without: 577 s, none)
     max_descent_slope: 100.0    # dz/dh, [0, 100] (100 = off): no descent below the start steeper than this (the LiDAR's blind cone below -7 deg); forest 200 s: 0.06 -> coverage 18 %, off -> 37 %

@@ -254,9 +254,9 @@ void FrontierDetector::ObtainUpdatedPoints(const core::LidarScan& scan, const co
       last_h = h;
     }
     ScanCell& c = cells_[h];
-    const core::Vec3f d = (p - spec_.center(idx)).cast<float>();
+    const core::Vec3 d = p - spec_.center(idx);
     ++c.count;
-    c.min_r2 = std::min(c.min_r2, static_cast<float>(r2));
+    c.min_range = std::min(c.min_range, static_cast<float>(std::sqrt(r2)));
     c.s[0] += d.x(); c.s[1] += d.y(); c.s[2] += d.z();
     c.ss[0] += d.x() * d.x(); c.ss[1] += d.x() * d.y(); c.ss[2] += d.x() * d.z();
     c.ss[3] += d.y() * d.y(); c.ss[4] += d.y() * d.z(); c.ss[5] += d.z() * d.z();
@@ -277,7 +277,7 @@ void FrontierDetector::ObtainUpdatedPoints(const core::LidarScan& scan, const co
       ++st.skipped_well_observed;
       continue;
     }
-    const ScanVoxel sv{c.key, v, spec_.center(c.key), std::sqrt(static_cast<double>(c.min_r2)), static_cast<int>(c.count)};
+    const ScanVoxel sv{c.key, v, spec_.center(c.key), static_cast<double>(c.min_range), static_cast<int>(c.count)};
     if (inserted) {
       // A voxel re-entering the window may already be held by L_clu or the pending pool.
       if (auto it = owner_.find(c.key); it != owner_.end()) {

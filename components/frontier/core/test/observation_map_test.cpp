@@ -63,14 +63,13 @@ TEST(ObservationMap, MatchesAReferenceMapThroughInsertsAndPrunes) {
   EXPECT_GT(m.memoryBytes(), m.size() * sizeof(ObsVoxel));
 }
 
-TEST(ObservationMap, NormalRoundTripsWithinHalfADegree) {
+TEST(ObservationMap, NormalRoundTripsAtFloatPrecision) {
   std::mt19937 rng(3);
   std::normal_distribution<double> g(0.0, 1.0);
   ObsVoxel v;
   for (int i = 0; i < 1000; ++i) {
     const core::Vec3 n = core::Vec3(g(rng), g(rng), g(rng)).normalized();
     v.setNormal(n);
-    EXPECT_GT(v.normal().dot(n), std::cos(0.5 * M_PI / 180.0)) << n.transpose();
-    EXPECT_NEAR(v.normal().norm(), 1.0, 1e-9);
+    EXPECT_LT((v.normal() - n).norm(), 1e-6) << n.transpose();
   }
 }

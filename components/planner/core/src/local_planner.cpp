@@ -235,7 +235,7 @@ TrajectoryCheck LocalPlanner::check(const Trajectory& traj, const core::Occupanc
   const double wlim = std::max(cfg_.yaw_rate_max, std::abs(s0.yaw_rate)) * (1 + 1e-3);
   bool escaping = escape_from != nullptr;
   const double depth_max = cfg_.start_escape_m + map.resolution();
-  const double start_depth = escaping ? inflatedDepth(map, *escape_from, depth_max) : 0.0;
+  const double start_depth = escaping && cfg_.escape_never_deeper ? inflatedDepth(map, *escape_from, depth_max) : 0.0;
   double horizontal = 0.0;  // horizontal path length flown so far (m)
   Vec3 last = s0.position;
   for (double t = 0.0;; t += cfg_.check_dt_s) {
@@ -250,7 +250,8 @@ TrajectoryCheck LocalPlanner::check(const Trajectory& traj, const core::Occupanc
     // slack for the direction sampling). A start 0.03 m inside the layer over a shelf top must
     // not let the trajectory sink onto the shelf (garage seed 1, collision at t = 26 s).
     const bool hit = map.isInflated(s.position) &&
-                     (!escaping || inflatedDepth(map, s.position, depth_max) > start_depth + 0.5 * map.resolution());
+                     (!escaping || (cfg_.escape_never_deeper &&
+                                    inflatedDepth(map, s.position, depth_max) > start_depth + 0.5 * map.resolution()));
     horizontal += (s.position - last).head<2>().norm();
     last = s.position;
     const bool blind_descent = s0.position.z() - s.position.z() > cfg_.max_descent_slope * horizontal + kDescentSlack;

@@ -236,7 +236,9 @@ TEST(LocalPlanner, EscapeFromTheInflatedLayerNeverGoesDeeper) {
   TestGrid g = openGrid();
   g.addBox(Vec3(-2, -2, 0), Vec3(6, 2, 1.0));
   g.inflate(0.3);
-  LocalPlanner lp;
+  LocalPlannerConfig cfg;
+  cfg.escape_never_deeper = true;
+  LocalPlanner lp(cfg);
   const Vec3 start(0, 0, 1.25);
   ASSERT_TRUE(g.isInflated(start));
   auto traj = [&](const Vec3& end) {
@@ -249,8 +251,10 @@ TEST(LocalPlanner, EscapeFromTheInflatedLayerNeverGoesDeeper) {
   // Climbing out: accepted; sideways at the same height: accepted (not deeper).
   EXPECT_TRUE(lp.check(traj(Vec3(0.2, 0, 1.6)), g, &start).collision_free);
   EXPECT_TRUE(lp.check(traj(Vec3(0.4, 0, 1.25)), g, &start).collision_free);
-  // Without the escape the same climb counts as a collision (it starts inflated).
+  // Without the escape the same climb counts as a collision (it starts inflated); with the
+  // rule off the sinking trajectory passes (what the rule changes).
   EXPECT_FALSE(lp.check(traj(Vec3(0.2, 0, 1.6)), g, nullptr).collision_free);
+  EXPECT_TRUE(LocalPlanner().check(traj(Vec3(0.3, 0, 1.05)), g, &start).collision_free);
 }
 
 TEST(LocalPlanner, DescendsNoSteeperThanTheSlopeLimit) {

@@ -184,12 +184,12 @@ class FrontierDetector {
   std::optional<core::Pose> last_nearby_check_;
 
   // Per-scan scratch (kept to avoid reallocations).
-  struct ScanCell {  // 56 bytes: the table of a scan's ~2-4k voxels stays in L2
+  struct ScanCell {
     VoxelKey key;
     std::uint32_t count;
-    float min_r2;  // squared range of the nearest point (m^2)
-    float s[3];    // sum of (p - centre) (|p - centre| <= 0.18 m: float is ample)
-    float ss[6];   // sum of outer products of (p - centre): xx xy xz yy yz zz
+    float min_range;
+    double s[3];   // sum of (p - centre)
+    double ss[6];  // sum of outer products of (p - centre): xx xy xz yy yz zz
   };
   void growCells(std::size_t cap);
   std::vector<core::Vec3i> offsets_;                     // clustering neighbourhood (voxel offsets)

@@ -60,29 +60,22 @@ enum class Quality : std::uint8_t {
   kFrontier = 2,  // judged insufficient by the current pose and the history: a frontier
 };
 
-// 12 bytes. The unit normal is stored as three signed bytes (x 127: < 0.5 deg error, far
-// below the clustering and facing thresholds); normal() returns it renormalised.
+// 20 bytes (was 40: the best-distance fields were written, never read).
 struct ObsVoxel {
+  core::Vec3f n = core::Vec3f::UnitZ();  // unit surface normal, oriented towards the sensor
   std::uint32_t hist_checked = 0;  // history poses [0, hist_checked) already tested for this voxel
-  std::int8_t n8[3] = {0, 0, 127};  // unit surface normal x 127, oriented towards the sensor
   Quality lidar = Quality::kPoor;
   Quality camera = Quality::kPoor;
   std::uint8_t normal_support = 0;  // scan points behind the normal estimate (saturates at 255)
   FrontierTier recorded = FrontierTier::kNone;  // tier under which L_clu / pending holds it
   [[nodiscard]] bool wellObserved() const { return lidar == Quality::kGood && camera == Quality::kGood; }
-  [[nodiscard]] core::Vec3 normal() const {
-    const core::Vec3 v(n8[0], n8[1], n8[2]);
-    const double len = v.norm();
-    return len > 0.0 ? core::Vec3(v / len) : core::Vec3::UnitZ();
-  }
-  void setNormal(const core::Vec3& n) {
-    for (int k = 0; k < 3; ++k) n8[k] = static_cast<std::int8_t>(std::lround(std::clamp(n[k], -1.0, 1.0) * 127.0));
-  }
+  [[nodiscard]] core::Vec3 normal() const { return n.cast<double>(); }
+  void setNormal(const core::Vec3& normal_w) { n = normal_w.cast<float>(); }
 };
-static_assert(sizeof(ObsVoxel) == 12);
+static_assert(sizeof(ObsVoxel) == 20);
 
 // The map: a hash of 4x4x4-voxel blocks (0.8 m at 0.2 m); each block holds a 64-bit mask of
-// the voxels present and their ObsVoxels packed in mask order, so a voxel costs its 12 bytes
+// the voxels present and their ObsVoxels packed in mask order, so a voxel costs its 20 bytes
 // plus a share of its block (observed voxels lie on surfaces: ~10-30 per block). About 4x
 // less memory than one hash node per voxel, and lookups touch one small block table.
 // Pointers returned by find()/emplace() stay valid until the next emplace() or prune().

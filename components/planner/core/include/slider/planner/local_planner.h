@@ -42,6 +42,9 @@ struct LocalPlannerConfig {
   // earlier. Measured (forest seed 1, 200 s): 0.06 -> coverage 18 %, 0.12 -> 15 % at 131 s,
   // off -> 37 %: the limit costs too much exploration to be on by default.
   double max_descent_slope = 100.0;
+  // true: while escaping from an inflated start the trajectory may not go deeper into the
+  // inflated layer than the start (false: anything within start_escape_m of it is allowed).
+  bool escape_never_deeper = false;
   double start_escape_m = 0.5;       // start inside the inflated layer: this close to it the trajectory may cross the layer, never deeper than the start (m), [0, 5]
   double min_plan_dist_m = 0.05;     // closer than this to the local goal: hover there (m), (0, 1]
   // When A* cannot reach the local goal: false = brake and report kNoGuidePath (the robot is
