@@ -148,6 +148,7 @@ class GroundStationNode {
     metrics_ = std::make_unique<MetricsAccumulator>(metrics_cfg_);
     status_ = &ctx.advertise<topics::MissionStatusTopic>();
 
+    ctx.countReceivedBytes();  // per-topic input in the report: what a split deployment's link carries
     ctx.subscribe<topics::Odom>([this](core::Odometry&& o) { metrics_->onOdometry(o); });
     ctx.subscribe<topics::DiagStats>([this](core::ComponentStats&& s) {
       if (s.component == ctx_.name()) return;   // our own stats: not a monitored component
@@ -270,6 +271,8 @@ class GroundStationNode {
     std::vector<std::filesystem::path> logs(restart_logs_.begin(), restart_logs_.end());
     if (logs.empty()) logs = defaultRestartLogs(run_dir_);
     in.supervisor = readRestartLogs(logs);
+    for (const auto& t : ctx_.receivedTraffic()) in.traffic.push_back({t.topic, t.samples, t.bytes});
+    in.traffic_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_wall_).count();
     for (const auto& b : in.supervisor.bad_lines) std::cerr << "[report] restarts.log: " << b << std::endl;
     try {
       const ReportFiles files = ReportWriter{report_cfg_}.write(in);
@@ -282,6 +285,7 @@ class GroundStationNode {
   }
 
   node::Context& ctx_;
+  std::chrono::steady_clock::time_point started_wall_ = std::chrono::steady_clock::now();
   std::string run_dir_ = "runs/manual";
   std::string run_label_ = "SLIDER";
   std::string scene_;

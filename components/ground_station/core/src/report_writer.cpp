@@ -362,6 +362,19 @@ std::string ReportWriter::toJson(const ReportInput& in, const std::vector<std::s
   j.field("series_points_dropped", s.series_points_dropped);
   j.endObject();
 
+  j.key("traffic").beginObject();
+  j.field("wall_s", in.traffic_wall_s);
+  j.key("topics").beginArray();
+  for (const auto& t : in.traffic) {
+    j.beginObject();
+    j.field("topic", t.topic);
+    j.field("samples", t.samples);
+    j.field("bytes", t.bytes);
+    j.endObject();
+  }
+  j.endArray();
+  j.endObject();
+
   j.key("plots").beginArray();
   for (const auto& p : plots) j.value(p);
   j.endArray();
@@ -509,6 +522,22 @@ std::string ReportWriter::toMarkdown(const ReportInput& in, const std::vector<st
     << " (out of order " << s.truth_out_of_order << ", non-finite " << s.truth_non_finite << "), target lists "
     << s.target_lists << " (out of order " << s.target_lists_out_of_order << "), series points dropped "
     << s.series_points_dropped << ".\n";
+
+  if (!in.traffic.empty()) {
+    std::uint64_t total = 0;
+    for (const auto& t : in.traffic) total += t.bytes;
+    const double wall = in.traffic_wall_s;
+    o << "\n## Ground station input per topic\n\nSerialized payload received (no RTPS headers, discovery or "
+         "retransmissions) over " << num(wall, 1) << " s wall: what crosses the link in a split deployment.\n\n"
+         "| Topic | Samples | MB | KB/s (wall) | Share (%) |\n|---|---|---|---|---|\n";
+    for (const auto& t : in.traffic)
+      o << "| " << cell(t.topic) << " | " << t.samples << " | " << num(static_cast<double>(t.bytes) / 1e6, 3) << " | "
+        << (wall > 0 ? num(static_cast<double>(t.bytes) / 1e3 / wall, 2) : std::string("-")) << " | "
+        << (total > 0 ? num(100.0 * static_cast<double>(t.bytes) / static_cast<double>(total), 1) : std::string("-"))
+        << " |\n";
+    o << "| total | | " << num(static_cast<double>(total) / 1e6, 3) << " | "
+      << (wall > 0 ? num(static_cast<double>(total) / 1e3 / wall, 2) : std::string("-")) << " | |\n";
+  }
 
   if (!plots.empty()) {
     o << "\n## Plots\n\n";

@@ -6,6 +6,7 @@
 
 #include <csignal>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "bus.h"
@@ -106,6 +107,18 @@ TEST(GroundStationNode, EndsMissionWritesReportAndFlagsLostComponent) {
   }
   EXPECT_TRUE(sliding_lost) << j["health"].dump();
   EXPECT_TRUE(frontier_seen) << j["health"].dump();
+  // Per-topic input: all 30 odometry samples, each ~13 doubles + header serialized; sim/truth
+  // larger (a target list) and counted too.
+  std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> traffic;
+  for (const auto& t : j["traffic"]["topics"])
+    traffic[t["topic"].get<std::string>()] = {t["samples"].get<std::uint64_t>(), t["bytes"].get<std::uint64_t>()};
+  ASSERT_TRUE(traffic.count(topics::Odom::kName)) << j["traffic"].dump();
+  EXPECT_EQ(traffic[topics::Odom::kName].first, 30u);
+  EXPECT_GE(traffic[topics::Odom::kName].second, 30u * 13u * 8u) << j["traffic"].dump();
+  EXPECT_LE(traffic[topics::Odom::kName].second, 30u * 400u) << j["traffic"].dump();
+  EXPECT_GT(traffic[topics::SimTruth::kName].second, 0u);
+  EXPECT_GT(j["traffic"]["wall_s"].get<double>(), 2.0);
+  EXPECT_NE(readFile(run_dir + "/report.md").find("## Ground station input per topic"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(run_dir + "/report.md"));
   EXPECT_TRUE(std::filesystem::exists(run_dir + "/top_view.png"));
   EXPECT_NE(readFile(dir + "/gs.log").find("sliding_map LOST"), std::string::npos) << readFile(dir + "/gs.log");

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <dds/ddsi/ddsi_serdata.h>
+
 #include "slider/dds/participant.h"
 #include "slider/msg/convert.h"
 
@@ -32,6 +34,10 @@ class ReaderBase {
   [[nodiscard]] std::uint64_t dropped() const { return dropped_; }
   [[nodiscard]] std::uint64_t received() const { return received_; }
   [[nodiscard]] const std::string& lastError() const { return last_error_; }
+  // Serialized (CDR) payload bytes of the valid samples taken, counted only after
+  // setCountBytes(true) (dds_readcdr before each take: no extra serialization).
+  [[nodiscard]] std::uint64_t receivedBytes() const { return bytes_; }
+  void setCountBytes(bool on) { count_bytes_ = on; }
   // Routes this reader's samples through `gate` (only for lockstep-tracked topics); `order`
   // breaks ties between samples of equal stamp (the subscription order).
   void setGate(DeliveryGate* gate, std::size_t order) {
@@ -44,6 +50,8 @@ class ReaderBase {
   std::size_t order_ = 0;
   std::uint64_t dropped_ = 0;
   std::uint64_t received_ = 0;
+  std::uint64_t bytes_ = 0;
+  bool count_bytes_ = false;
   std::string last_error_;
 };
 
@@ -70,6 +78,7 @@ class Reader final : public ReaderBase {
     void* samples[kMax] = {};
     dds_sample_info_t infos[kMax];
     for (;;) {
+      if (this->count_bytes_) countBytes();
       const dds_return_t n = dds_take(reader_.get(), samples, infos, kMax, kMax);
       if (n < 0) throw DdsError(std::string("dds_take on ") + Topic::kName, n);
       if (n == 0) break;
@@ -116,6 +125,23 @@ class Reader final : public ReaderBase {
   Callback cb_;
   Entity reader_;
   Entity condition_;
+
+  // The serialized size of the samples not yet read, before they are taken (a sample that
+  // arrives between this and the take is taken uncounted).
+  void countBytes() {
+    constexpr std::uint32_t kMax = 16;
+    ddsi_serdata* sds[kMax] = {};
+    dds_sample_info_t infos[kMax];
+    for (;;) {
+      const dds_return_t n = dds_readcdr(reader_.get(), sds, kMax, infos, DDS_NOT_READ_SAMPLE_STATE);
+      if (n <= 0) return;
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (infos[i].valid_data) this->bytes_ += ddsi_serdata_size(sds[i]);
+        ddsi_serdata_unref(sds[i]);
+      }
+      if (n < static_cast<dds_return_t>(kMax)) return;
+    }
+  }
 };
 
 }  // namespace slider::dds

@@ -78,9 +78,26 @@ class Context {
   void subscribe(std::function<void(typename Topic::Core&&)> cb) {
     auto r = std::make_shared<dds::Reader<Topic>>(participant_, std::move(cb));
     if (options_.lockstep && !coordinator_) r->setGate(&held_, readers_.size());  // see lockstep.h
+    r->setCountBytes(count_bytes_);
     executor_.add(*r);
     readers_.push_back(r.get());
     owned_.push_back(std::move(r));
+  }
+
+  // What this process has received, per subscribed topic (bytes only after
+  // countReceivedBytes(): the ground station counts what would cross the radio link).
+  struct TopicTraffic {
+    std::string topic;
+    std::uint64_t samples = 0, bytes = 0;
+  };
+  void countReceivedBytes() {
+    count_bytes_ = true;
+    for (auto* r : readers_) r->setCountBytes(true);
+  }
+  [[nodiscard]] std::vector<TopicTraffic> receivedTraffic() const {
+    std::vector<TopicTraffic> out;
+    for (const auto* r : readers_) out.push_back({r->topicName(), r->received(), r->receivedBytes()});
+    return out;
   }
 
   // This process drives the lockstep (the simulator): its callbacks run as samples arrive.
@@ -123,6 +140,7 @@ class Context {
   dds::Writer<msg::topics::Lockstep>* ack_writer_ = nullptr;
   std::optional<core::ClockTick> last_tick_;
   DeliveryQueue held_;
+  bool count_bytes_ = false;
   bool coordinator_ = false;  // --lockstep: samples taken but not yet released by a tick
   std::uint64_t acked_step_ = 0;
   bool ack_dirty_ = false;

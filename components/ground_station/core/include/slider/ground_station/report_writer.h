@@ -28,6 +28,13 @@ struct ReportConfig {
   void validate() const;
 };
 
+// What the ground station received on one topic (serialized payload, no RTPS overhead):
+// in a split deployment this is what crosses the link toward the ground.
+struct TopicTraffic {
+  std::string topic;
+  std::uint64_t samples = 0, bytes = 0;
+};
+
 struct ReportInput {
   std::string run_id;                  // directory name: [A-Za-z0-9._-]+, not "." / ".."
   std::string method = "SLIDER";       // method / config label (compare_runs column)
@@ -40,6 +47,8 @@ struct ReportInput {
   std::vector<core::FrontierCluster> frontiers;   // final frontier clusters (for the top view)
   // The launch scripts' restarts.log files (readRestartLogs); no file read = count unknown.
   SupervisorLog supervisor;
+  std::vector<TopicTraffic> traffic;   // per subscribed topic; empty = not counted
+  double traffic_wall_s = 0.0;         // wall-clock seconds the counts cover
 };
 
 struct ReportFiles {
