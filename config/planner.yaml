@@ -10,6 +10,14 @@ planner:
   flight_band:                  # robot-centre height band (m, world z): the planner treats space outside it as obstacle
     min_z_m: -10000.0           # m, [-1e4, 1e4]: off by default; garage and campus scenarios set 0.5 (the LiDAR, -7 deg, does not see the floor under the robot: garage seed 1 sank to z 0.18 m without it)
     max_z_m: 10000.0            # m, > min_z_m
+  seen_floor:                   # the LiDAR FoV's swept floor per column: a robot centre more than tolerance_m below it is obstacle (no descent into space no beam reached)
+    enabled: true
+    column_m: 0.5               # m, (0.05, 5]
+    range_m: 13.0               # m: the LiDAR's range (sim.lidar.max_range_m)
+    min_elevation_deg: -7.0     # deg, [-89, 0]: the LiDAR's lowest beam (sim.lidar.fov_min_deg)
+    tolerance_m: 0.2            # m, [0, 10]
+    sweep_period_s: 0.1         # s, [0, 10]: odometry poses swept at most this often (the scan period)
+  home_file: ""                 # RETURN_HOME target kept here across restarts (run_sim.sh / companion.sh: <run>/state/planner.home); "" = memory only
   limits:
     v_max: 5.0                  # m/s, [0.1, 20]
     a_max: 5.0                  # m/s^2, [0.1, 30]
@@ -27,5 +35,4 @@ planner:
     astar_resolution_m: 0.2     # m, [0.05, 2]: guide path A* cell size
     corridor_max_grow_m: 2.0    # m, [0.1, 20]: box growth beyond its seed per side
     yaw_view_dist_m: 3.0        # m, [0, 100]: turn to the goal yaw within this distance
-    escape_never_deeper: false  # true: escaping an inflated start never goes deeper into the layer (on in garage/campus; forest seed 1 with band + this: 16th target at 1068 s and a branch hit at 987 s, without: 577 s, none)
-    max_descent_slope: 100.0    # dz/dh, [0, 100] (100 = off): no descent below the start steeper than this (the LiDAR's blind cone below -7 deg); forest 200 s: 0.06 -> coverage 18 %, off -> 37 %
+    escape_never_deeper: true   # true: escaping an inflated start never goes deeper into the layer (forest seed 1 with the seen floor and this off: sank from 0.62 to 0.39 m onto the ground at 589 s)

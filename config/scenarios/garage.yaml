@@ -9,10 +9,8 @@ sim:
 viewpoint:
   template:
     min_height_m: 2.1
-# Flight band and the never-deeper escape (see config/planner.yaml): garage seed 1 sank into
+# Flight band (see config/planner.yaml; the never-deeper escape and the seen floor are on by default): garage seed 1 sank into
 # the unseen floor without the band; campus seed 1 had 8 collisions in 120 s without both and
 # none in 200 s with them.
 planner:
   flight_band: {min_z_m: 0.5, max_z_m: 3.5}
-  local:
-    escape_never_deeper: true

@@ -4,8 +4,10 @@
 // A timer (replan_period_s) runs one replan: global selection (stage planner.select = Sel.)
 // and local planning (stage planner.local). A map update that blocks the trajectory being
 // flown triggers an immediate replan. mission/command PAUSE brakes and holds, RESUME goes on,
-// RETURN_HOME flies to the first odometry position.
+// RETURN_HOME flies to the first odometry position (kept in home_file across restarts).
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -13,7 +15,9 @@
 #include <utility>
 
 #include "slider/core/occupancy_query.h"
+#include "slider/core/seen_floor.h"
 #include "slider/map/grid_replica.h"
+#include "slider/node/log.h"
 #include "slider/node/context.h"
 #include "slider/planner/planner.h"
 
@@ -38,7 +42,17 @@ class PlannerNode {
       throw std::invalid_argument("planner.flight_band: min_z_m (" + std::to_string(band_min_z_) +
                                   ") must be below max_z_m (" + std::to_string(band_max_z_) + ")");
     }
-    map_ = core::FlightBandQuery(replica_, band_min_z_, band_max_z_);
+    auto sf = c.section("seen_floor");
+    core::SeenFloorConfig sf_cfg;
+    sf.get("enabled", sf_cfg.enabled);
+    sf.get("column_m", sf_cfg.column_m, {0.05, 5.0}, "m");
+    sf.get("range_m", sf_cfg.range_m, {0.1, 100.0}, "m");
+    sf.get("min_elevation_deg", sf_cfg.min_elevation_deg, {-89.0, 0.0}, "deg");
+    sf.get("tolerance_m", sf_cfg.tolerance_m, {0.0, 10.0}, "m");
+    sf.get("sweep_period_s", sweep_period_s_, {0.0, 10.0}, "s");
+    if (sf_cfg.enabled) seen_floor_.emplace(sf_cfg);
+    map_ = core::FlightEnvelopeQuery(replica_, band_min_z_, band_max_z_, seen_floor_ ? &*seen_floor_ : nullptr);
+    c.get("home_file", home_file_);
     auto lim = c.section("limits");
     lim.get("v_max", cfg_.local.v_max, {0.1, 20.0}, "m/s");
     lim.get("a_max", cfg_.local.a_max, {0.1, 30.0}, "m/s^2");
@@ -56,7 +70,6 @@ class PlannerNode {
     loc.get("astar_resolution_m", cfg_.local.astar_resolution_m, {0.05, 2.0}, "m");
     loc.get("corridor_max_grow_m", cfg_.local.corridor_max_grow_m, {0.1, 20.0}, "m");
     loc.get("yaw_view_dist_m", cfg_.local.yaw_view_dist_m, {0.0, 100.0}, "m");
-    loc.get("max_descent_slope", cfg_.local.max_descent_slope, {0.0, 100.0});
     loc.get("escape_never_deeper", cfg_.local.escape_never_deeper);
     cfg_.selector.mode = mode == "greedy" ? SelectionMode::kGreedyNearest : SelectionMode::kTour;
     cfg_.selector.v_max = cfg_.local.v_max;
@@ -72,11 +85,7 @@ class PlannerNode {
     // map/keyframe by stamp (applyKeyframe): a restarted sliding_map numbers map/update from 1
     // again, which applyUpdate() would ignore as stale until it passed the old numbering.
     ctx.subscribe<msg::topics::MapKeyframe>([this](core::MapUpdate&& u) { onMap(u, true); });
-    ctx.subscribe<msg::topics::Odom>([this](core::Odometry&& o) {
-      if (!have_odom_) home_ = o.pose_w.position;
-      odom_ = std::move(o);
-      have_odom_ = true;
-    });
+    ctx.subscribe<msg::topics::Odom>([this](core::Odometry&& o) { onOdom(std::move(o)); });
     ctx.subscribe<msg::topics::ViewpointClusters>([this](core::ViewpointClusterSet&& s) {
       clusters_ = std::move(s);
       have_clusters_ = true;
@@ -110,6 +119,57 @@ class PlannerNode {
       ctx_.stats().add("planner.blocked_replans");
       replan(ctx_.now());
     }
+  }
+
+  void onOdom(core::Odometry&& o) {
+    if (!core::allFinite(o.pose_w.position)) {
+      ctx_.stats().add("planner.rejected_input");
+      return;
+    }
+    if (!have_home_) setHome(o.pose_w.position);
+    if (seen_floor_ && (!have_sweep_ || o.stamp_ns - last_sweep_ns_ >= static_cast<node::TimeNs>(sweep_period_s_ * 1e9))) {
+      auto t = ctx_.stats().time("planner.seen_floor");
+      seen_floor_->addSensorPose(o.pose_w.position);
+      last_sweep_ns_ = o.stamp_ns;
+      have_sweep_ = true;
+      ctx_.stats().setBytes("planner.seen_floor", seen_floor_->bytes());
+    }
+    odom_ = std::move(o);
+    have_odom_ = true;
+  }
+
+  // Home = the first odometry position of the mission. With home_file set, a restarted planner
+  // takes it from the file its first process wrote (RETURN_HOME must not fly to where the
+  // restart happened); a missing file is written, a malformed one is reported and replaced.
+  void setHome(const core::Vec3& first_w) {
+    have_home_ = true;
+    home_ = first_w;
+    if (home_file_.empty()) return;
+    if (std::filesystem::exists(home_file_)) {
+      std::ifstream in(home_file_);
+      core::Vec3 h;
+      std::string extra;
+      if (in >> h.x() >> h.y() >> h.z() && !(in >> extra) && core::allFinite(h)) {
+        home_ = h;
+        log::info("planner: home ({:.2f}, {:.2f}, {:.2f}) restored from {}", h.x(), h.y(), h.z(), home_file_);
+        return;
+      }
+      ctx_.stats().add("planner.home_file_rejected");
+      log::warn("planner: home file {} is not 'x y z' (finite), replacing it with the first odometry position", home_file_);
+    }
+    const std::string tmp = home_file_ + ".tmp";
+    {
+      std::ofstream out(tmp);
+      out.precision(17);
+      out << home_.x() << ' ' << home_.y() << ' ' << home_.z() << '\n';
+      if (!out.flush()) {
+        log::warn("planner: home file {} not written", tmp);
+        return;
+      }
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, home_file_, ec);
+    if (ec) log::warn("planner: home file {} not written: {}", home_file_, ec.message());
   }
 
   void replan(node::TimeNs now) {
@@ -181,9 +241,14 @@ class PlannerNode {
   TopoGraphPathsConfig paths_cfg_;
   std::optional<Planner> planner_;
   map::GridReplica replica_;
-  // What the planner sees: the replica inside the flight band (flight_band.min_z_m/max_z_m).
+  // What the planner sees: the replica inside the flight envelope (flight_band.min_z_m/max_z_m
+  // and, with seen_floor.enabled, the swept floor of the LiDAR's FoV).
   double band_min_z_ = -1e4, band_max_z_ = 1e4;
-  core::FlightBandQuery map_{replica_, -1e4, 1e4};
+  std::optional<core::SeenFloor> seen_floor_;
+  double sweep_period_s_ = 0.1;
+  node::TimeNs last_sweep_ns_ = 0;
+  bool have_sweep_ = false;
+  core::FlightEnvelopeQuery map_{replica_, -1e4, 1e4};
   core::TopoGraph graph_;
   std::unique_ptr<TopoGraphPaths> paths_;
   dds::Writer<msg::topics::PlanningTrajectory>* traj_out_ = nullptr;
@@ -193,6 +258,8 @@ class PlannerNode {
   core::Odometry odom_;
   bool have_odom_ = false;
   core::Vec3 home_ = core::Vec3::Zero();
+  bool have_home_ = false;
+  std::string home_file_;
   core::Trajectory current_;
   bool have_traj_ = false;
   bool paused_ = false, returning_ = false;

@@ -45,7 +45,6 @@ void LocalPlannerConfig::validate() const {
     throw std::invalid_argument("LocalPlannerConfig.max_refine_iterations must be in [1, 100]");
   if (!pos(check_dt_s, 0.1)) throw std::invalid_argument("LocalPlannerConfig.check_dt_s must be in (0, 0.1]");
   if (!in(yaw_view_dist_m, 0.0, 100.0)) throw std::invalid_argument("LocalPlannerConfig.yaw_view_dist_m must be in [0, 100]");
-  if (!in(max_descent_slope, 0.0, 100.0)) throw std::invalid_argument("LocalPlannerConfig.max_descent_slope must be in [0, 100]");
   if (!in(start_escape_m, 0.0, 5.0)) throw std::invalid_argument("LocalPlannerConfig.start_escape_m must be in [0, 5]");
   if (!in(corridor_slowdown, 1.0, 2.0)) throw std::invalid_argument("LocalPlannerConfig.corridor_slowdown must be in [1, 2]");
   if (!pos(min_plan_dist_m, 1.0)) throw std::invalid_argument("LocalPlannerConfig.min_plan_dist_m must be in (0, 1]");
@@ -56,7 +55,6 @@ LocalPlanner::LocalPlanner(const LocalPlannerConfig& cfg) : cfg_(cfg) { cfg_.val
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kDescentSlack = 0.05;  // m: height noise a hold or a level flight may show
 
 Aabb shrink(const Aabb& b, double m) {
   Aabb s{b.min + Vec3::Constant(m), b.max - Vec3::Constant(m)};
@@ -236,8 +234,6 @@ TrajectoryCheck LocalPlanner::check(const Trajectory& traj, const core::Occupanc
   bool escaping = escape_from != nullptr;
   const double depth_max = cfg_.start_escape_m + map.resolution();
   const double start_depth = escaping && cfg_.escape_never_deeper ? inflatedDepth(map, *escape_from, depth_max) : 0.0;
-  double horizontal = 0.0;  // horizontal path length flown so far (m)
-  Vec3 last = s0.position;
   for (double t = 0.0;; t += cfg_.check_dt_s) {
     const double tt = std::min(t, D);
     const auto s = traj.evaluateLocal(tt);
@@ -252,11 +248,7 @@ TrajectoryCheck LocalPlanner::check(const Trajectory& traj, const core::Occupanc
     const bool hit = map.isInflated(s.position) &&
                      (!escaping || (cfg_.escape_never_deeper &&
                                     inflatedDepth(map, s.position, depth_max) > start_depth + 0.5 * map.resolution()));
-    horizontal += (s.position - last).head<2>().norm();
-    last = s.position;
-    const bool blind_descent = s0.position.z() - s.position.z() > cfg_.max_descent_slope * horizontal + kDescentSlack;
-    if (blind_descent && !c.blind_descent) c.blind_descent = true;
-    if ((hit || blind_descent) && c.collision_free) {
+    if (hit && c.collision_free) {
       c.collision_free = false;
       c.first_collision_s = tt;
     }
@@ -522,13 +514,6 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   if ((ref.front() - start.position_w).norm() > 1e-6) ref.insert(ref.begin(), start.position_w);
   bool reaches_end = true;
   Vec3 lg = localGoal(ref, map, &reaches_end);
-  // No descent steeper than max_descent_slope (see the config): a lower goal is approached
-  // gradually, the height is lost over the horizontal distance flown.
-  const double z_floor = start.position_w.z() - cfg_.max_descent_slope * (lg - start.position_w).head<2>().norm();
-  if (lg.z() < z_floor) {
-    lg.z() = z_floor;
-    reaches_end = false;
-  }
   // A goal inside (or touching) the inflated layer: walk back toward the start to a point
   // whose A* cell is free.
   const double hc = 0.5 * std::max(cfg_.astar_resolution_m, map.resolution());
@@ -670,8 +655,7 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   res.stats.max_accel = chk.max_accel;
   res.stats.max_yaw_rate = chk.max_yaw_rate;
   if (!chk.collision_free)
-    return fail(LocalFailure::kCollision,
-                chk.blind_descent ? "trajectory descends steeper than max_descent_slope" : "trajectory hits the inflated map", res);
+    return fail(LocalFailure::kCollision, "trajectory hits the inflated map", res);
   if (!chk.within_limits) return fail(LocalFailure::kTrajectoryFailed, "trajectory exceeds the limits", res);
   res.success = true;
   if (!res.stats.guide_reached_goal) res.stats.detail = "partial guide path (local goal not reachable in the window)";

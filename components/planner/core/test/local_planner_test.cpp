@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <iostream>
 #include <map>
 #include <random>
@@ -106,7 +109,6 @@ TEST(LocalPlanner, RandomObstacleFieldsNeverCollideNorExceedLimits) {
     testutil::addForest(g, Vec3(2, -11, -1), Vec3(28, 11, 4), 90, 0.6, rng, {start, goal}, 1.0);
     g.inflate(0.3);
     LocalPlannerConfig cfg;
-    cfg.max_descent_slope = 100.0;  // off: the poles stand in a fully known map
     LocalPlanner lp(cfg);
     // Closed loop: perfect tracking, replan every 0.1 s from the current trajectory state.
     PlanStart s;
@@ -203,7 +205,6 @@ TEST(LocalPlanner, FlightBandKeepsTheTrajectoryOutOfTheUnseenFloor) {
   g.addBox(Vec3(5, -15, 1.2), Vec3(5.3, 15, 6));
   g.inflate(0.3);
   LocalPlannerConfig cfg;
-  cfg.max_descent_slope = 100.0;  // off: this test is about the band alone
   LocalPlanner lp(cfg);
   PlanStart s;
   s.position_w = Vec3(0, 0, 1.5);
@@ -215,7 +216,7 @@ TEST(LocalPlanner, FlightBandKeepsTheTrajectoryOutOfTheUnseenFloor) {
     min_z = std::min(min_z, free_run.trajectory.evaluateLocal(t).position.z());
   EXPECT_LT(min_z, 1.0);  // it dips under the wall
 
-  const core::FlightBandQuery band(g, 1.0, 4.0);
+  const core::FlightEnvelopeQuery band(g, 1.0, 4.0);
   const auto banded = lp.plan(s, ref, 0.0, band, 0);
   EXPECT_FALSE(banded.success);
   const auto d = denseCheck(banded.trajectory, band);
@@ -254,44 +255,14 @@ TEST(LocalPlanner, EscapeFromTheInflatedLayerNeverGoesDeeper) {
   // Without the escape the same climb counts as a collision (it starts inflated); with the
   // rule off the sinking trajectory passes (what the rule changes).
   EXPECT_FALSE(lp.check(traj(Vec3(0.2, 0, 1.6)), g, nullptr).collision_free);
-  EXPECT_TRUE(LocalPlanner().check(traj(Vec3(0.3, 0, 1.05)), g, &start).collision_free);
+  LocalPlannerConfig any_escape;
+  any_escape.escape_never_deeper = false;
+  EXPECT_TRUE(LocalPlanner(any_escape).check(traj(Vec3(0.3, 0, 1.05)), g, &start).collision_free);
 }
 
-TEST(LocalPlanner, DescendsNoSteeperThanTheSlopeLimit) {
-  // A goal 1.5 m below and 3 m ahead: the local goal is lifted to the slope, the trajectory
-  // never drops faster than max_descent_slope per metre flown; level and climbing flight are
-  // unaffected. With the limit off the goal itself is reached.
+TEST(FlightEnvelopeQuery, BandIsInflatedObstacleButNotRawOccupancy) {
   TestGrid g = openGrid();
-  LocalPlannerConfig limited;
-  limited.max_descent_slope = 0.06;
-  LocalPlanner lp(limited);
-  PlanStart s;
-  s.position_w = Vec3(0, 0, 2.5);
-  const auto r = lp.plan(s, {Vec3(0, 0, 2.5), Vec3(3, 0, 1.0)}, 0.0, g, 0);
-  ASSERT_TRUE(r.success) << r.stats.detail;
-  double h = 0.0;
-  Vec3 last = s.position_w;
-  for (double t = 0; t <= r.trajectory.duration(); t += 0.01) {
-    const Vec3 p = r.trajectory.evaluateLocal(t).position;
-    h += (p - last).head<2>().norm();
-    last = p;
-    EXPECT_LE(2.5 - p.z(), 0.06 * h + 0.05 + 1e-9) << "t " << t;
-  }
-  EXPECT_GT(last.z(), 2.2);
-  EXPECT_GT(last.x(), 2.5);
-  const auto up = lp.plan(s, {Vec3(0, 0, 2.5), Vec3(3, 0, 2.9)}, 0.0, g, 0);
-  ASSERT_TRUE(up.success) << up.stats.detail;
-  EXPECT_NEAR(up.trajectory.evaluateLocal(up.trajectory.duration()).position.z(), 2.9, 1e-3);
-  LocalPlannerConfig off;
-  off.max_descent_slope = 100.0;
-  const auto free_run = LocalPlanner(off).plan(s, {Vec3(0, 0, 2.5), Vec3(3, 0, 1.0)}, 0.0, g, 0);
-  ASSERT_TRUE(free_run.success);
-  EXPECT_NEAR(free_run.trajectory.evaluateLocal(free_run.trajectory.duration()).position.z(), 1.0, 1e-3);
-}
-
-TEST(FlightBandQuery, BandIsInflatedObstacleButNotRawOccupancy) {
-  TestGrid g = openGrid();
-  const core::FlightBandQuery band(g, 0.5, 3.5);
+  const core::FlightEnvelopeQuery band(g, 0.5, 3.5);
   EXPECT_TRUE(band.isInflated(Vec3(0, 0, 0.4)));
   EXPECT_TRUE(band.isInflated(Vec3(0, 0, 3.6)));
   EXPECT_FALSE(band.isInflated(Vec3(0, 0, 2.0)));
@@ -316,4 +287,125 @@ TEST(LocalPlanner, BadInputRejected) {
   bad = {};
   bad.check_dt_s = 0.0;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+// ---- SeenFloor and the flight envelope -------------------------------------------------
+
+namespace {
+// Reference: the definition, pose by pose, for the column holding (x, y).
+float referenceFloor(const std::vector<Vec3>& poses, const core::SeenFloorConfig& c, double x, double y) {
+  const double t = std::tan(-c.min_elevation_deg * M_PI / 180.0);
+  const double lx = std::floor(x / c.column_m) * c.column_m, ly = std::floor(y / c.column_m) * c.column_m;
+  float best = std::numeric_limits<float>::infinity();
+  for (const Vec3& q : poses) {
+    const double fx = std::max(std::abs(lx - q.x()), std::abs(lx + c.column_m - q.x()));
+    const double fy = std::max(std::abs(ly - q.y()), std::abs(ly + c.column_m - q.y()));
+    if (fx * fx + fy * fy > c.range_m * c.range_m) continue;
+    const double nx = std::clamp(q.x(), lx, lx + c.column_m) - q.x();
+    const double ny = std::clamp(q.y(), ly, ly + c.column_m) - q.y();
+    best = std::min(best, static_cast<float>(q.z() - t * std::hypot(nx, ny)));
+  }
+  return best;
+}
+}  // namespace
+
+TEST(SeenFloor, ConeFloorPerColumnMatchesTheDefinition) {
+  core::SeenFloorConfig c;
+  c.enabled = true;
+  core::SeenFloor f(c);
+  const double t = std::tan(7.0 * M_PI / 180.0);
+  EXPECT_TRUE(std::isinf(f.floorAt(0.1, 0.1)));  // nothing swept yet
+  f.addSensorPose(Vec3(0.2, 0.2, 2.5));
+  EXPECT_FLOAT_EQ(f.floorAt(0.1, 0.3), 2.5f);                                  // the sensor's own column
+  EXPECT_NEAR(f.floorAt(10.25, 0.25), 2.5 - t * 9.8, 1e-5);                    // nearest point (10, 0.2)
+  EXPECT_TRUE(std::isinf(f.floorAt(13.1, 0.25)));                              // partly beyond range
+  EXPECT_TRUE(f.allows(Vec3(0.2, 0.2, 2.31)));                                 // within tolerance 0.2
+  EXPECT_FALSE(f.allows(Vec3(0.2, 0.2, 2.29)));
+  EXPECT_FALSE(f.allows(Vec3(40, 0, 100)));                                    // never swept: nowhere allowed
+  // Random poses across tile borders and negative coordinates against the reference.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> xy(-30, 30), z(0.5, 3.5);
+  std::vector<Vec3> poses{Vec3(0.2, 0.2, 2.5)};
+  for (int i = 0; i < 40; ++i) {
+    poses.emplace_back(xy(rng), xy(rng), z(rng));
+    f.addSensorPose(poses.back());
+  }
+  int swept = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const double x = xy(rng) * 1.3, y = xy(rng) * 1.3;
+    const float ref = referenceFloor(poses, c, x, y), got = f.floorAt(x, y);
+    if (std::isinf(ref)) {
+      EXPECT_TRUE(std::isinf(got)) << x << " " << y;
+    } else {
+      ++swept;
+      EXPECT_NEAR(got, ref, 1e-4) << x << " " << y;
+    }
+  }
+  EXPECT_GT(swept, 1000);
+  EXPECT_GT(f.bytes(), f.tiles() * 1024);
+}
+
+TEST(SeenFloor, RejectsBadConfigAndNonFinitePoses) {
+  core::SeenFloorConfig c;
+  c.column_m = 0.0;
+  try {
+    core::SeenFloor bad(c);
+    FAIL() << "column_m = 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("column_m"), std::string::npos) << e.what();
+  }
+  c = {};
+  c.min_elevation_deg = 5.0;
+  EXPECT_THROW(core::SeenFloor{c}, std::invalid_argument);
+  core::SeenFloor f{core::SeenFloorConfig{}};
+  EXPECT_THROW(f.addSensorPose(Vec3(0, std::nan(""), 1)), std::invalid_argument);
+  EXPECT_EQ(f.tiles(), 0u);
+}
+
+TEST(FlightEnvelopeQuery, SpaceBelowTheSeenFloorIsInflatedButVisible) {
+  TestGrid g = openGrid();
+  core::SeenFloor f{core::SeenFloorConfig{}};
+  f.addSensorPose(Vec3(0, 0, 2.5));
+  const core::FlightEnvelopeQuery env(g, -1e4, 1e4, &f);
+  EXPECT_FALSE(env.isInflated(Vec3(0, 0, 2.5)));
+  EXPECT_TRUE(env.isInflated(Vec3(1, 0, 1.5)));    // 1 m under the robot: never in the FoV
+  EXPECT_FALSE(env.isInflated(Vec3(10, 0, 1.5)));  // 10 m away the cone reaches 1.27 m
+  EXPECT_FALSE(env.isOccupied(Vec3(1, 0, 1.5)));
+  EXPECT_TRUE(env.lineFree(Vec3(0, 0, 2.5), Vec3(1, 0, 1.5), false));
+  EXPECT_FALSE(env.lineFree(Vec3(0, 0, 2.5), Vec3(1, 0, 1.5), true));
+  // A segment whose ends are both allowed but which dips under the floor in between.
+  EXPECT_FALSE(env.lineFree(Vec3(10, 0, 1.5), Vec3(-10, 0, 1.5), true));
+  EXPECT_TRUE(env.lineFree(Vec3(10, 0, 2.5), Vec3(-10, 0, 2.5), true));
+}
+
+TEST(LocalPlanner, DescendsOnlyIntoSpaceTheFovHasSwept) {
+  // A goal 1.5 m below and 3 m ahead. Swept only from the start, the goal column's floor is
+  // 2.13 m: the local goal moves back toward the start to allowed space and the trajectory
+  // stays above the floor. Once a pose 12 m beyond has swept the area lower, the goal is
+  // reached.
+  TestGrid g = openGrid();
+  core::SeenFloor f{core::SeenFloorConfig{}};
+  f.addSensorPose(Vec3(0, 0, 2.5));
+  const core::FlightEnvelopeQuery env(g, -1e4, 1e4, &f);
+  LocalPlanner lp;
+  PlanStart s;
+  s.position_w = Vec3(0, 0, 2.5);
+  const std::vector<Vec3> ref{Vec3(0, 0, 2.5), Vec3(3, 0, 1.0)};
+  const auto r = lp.plan(s, ref, 0.0, env, 0);
+  EXPECT_FALSE(denseCheck(r.trajectory, env).collision);
+  for (double t = 0; t <= r.trajectory.duration(); t += 0.01) {
+    const Vec3 p = r.trajectory.evaluateLocal(t).position;
+    EXPECT_GE(p.z() + 0.2, static_cast<double>(f.floorAt(p.x(), p.y())) - 1e-6) << "t " << t;
+  }
+  EXPECT_GT(r.trajectory.evaluateLocal(r.trajectory.duration()).position.z(), 1.9);
+  // Without the seen floor the same plan descends to the goal (what the envelope changes).
+  const auto blind = lp.plan(s, ref, 0.0, g, 0);
+  ASSERT_TRUE(blind.success);
+  EXPECT_NEAR(blind.trajectory.evaluateLocal(blind.trajectory.duration()).position.z(), 1.0, 1e-3);
+  f.addSensorPose(Vec3(15, 0, 2.5));  // 12 m beyond the goal: its cone reaches 1.0 m there
+  ASSERT_LE(f.floorAt(3, 0), 1.2f);
+  const auto ok = lp.plan(s, ref, 0.0, env, 0);
+  ASSERT_TRUE(ok.success) << ok.stats.detail;
+  EXPECT_NEAR(ok.trajectory.evaluateLocal(ok.trajectory.duration()).position.z(), 1.0, 1e-3);
+  EXPECT_FALSE(denseCheck(ok.trajectory, env).collision);
 }

@@ -2,7 +2,11 @@
 // The read-only map interface that planning-side cores (viewpoint, topology, planner) use.
 // Implemented by slider::map::GridReplica (the replica of the sliding_map grid) and by
 // simple grids in tests. Unknown space is free (optimistic paradigm).
+#include <algorithm>
+#include <cmath>
+
 #include "slider/core/geometry.h"
+#include "slider/core/seen_floor.h"
 
 namespace slider::core {
 
@@ -23,25 +27,37 @@ class OccupancyQuery {
   [[nodiscard]] virtual Aabb windowBounds() const = 0;
 };
 
-// A flight band (geofence in height) over another map: for the robot centre, space below
-// min_z_m or above max_z_m counts as inflated obstacle, so every planner query (guide path,
-// corridor, dense trajectory check, inflated line of sight) keeps the robot inside it. Raw
-// occupancy and raw line of sight (visibility) are the base map's. The LiDAR's vertical FoV
-// (-7 deg) leaves the floor under the robot unseen, and unknown is free: without the band a
-// trajectory may sag into the floor (garage, seed 1: collision at z = 0.18 m).
-class FlightBandQuery final : public OccupancyQuery {
+// The flight envelope over another map, for the robot centre: space below min_z_m or above
+// max_z_m (a geofence in height) and, when a SeenFloor is given, space more than its
+// tolerance below the lowest height the LiDAR's FoV has swept in that column count as
+// inflated obstacle, so every planner query (guide path, corridor, dense trajectory check,
+// inflated line of sight) keeps the robot inside both. Raw occupancy and raw line of sight
+// (visibility) are the base map's. Why: the LiDAR's vertical FoV (-7 deg) leaves the cone
+// under the robot unseen and unknown is free, so without them a trajectory may sag into a
+// floor (garage, seed 1: collision at z = 0.18 m) or onto a roof or bush top never seen.
+class FlightEnvelopeQuery final : public OccupancyQuery {
  public:
-  FlightBandQuery(const OccupancyQuery& base, double min_z_m, double max_z_m)
-      : base_(&base), min_z_(min_z_m), max_z_(max_z_m) {}
+  FlightEnvelopeQuery(const OccupancyQuery& base, double min_z_m, double max_z_m, const SeenFloor* floor = nullptr)
+      : base_(&base), floor_(floor), min_z_(min_z_m), max_z_(max_z_m) {}
   [[nodiscard]] bool inBand(const Vec3& p_w) const { return p_w.z() >= min_z_ && p_w.z() <= max_z_; }
+  [[nodiscard]] bool inEnvelope(const Vec3& p_w) const { return inBand(p_w) && (floor_ == nullptr || floor_->allows(p_w)); }
   [[nodiscard]] double resolution() const override { return base_->resolution(); }
   [[nodiscard]] bool inWindow(const Vec3& p_w) const override { return base_->inWindow(p_w); }
   [[nodiscard]] bool isOccupied(const Vec3& p_w) const override { return base_->isOccupied(p_w); }
-  [[nodiscard]] bool isInflated(const Vec3& p_w) const override { return !inBand(p_w) || base_->isInflated(p_w); }
+  [[nodiscard]] bool isInflated(const Vec3& p_w) const override { return !inEnvelope(p_w) || base_->isInflated(p_w); }
   // The band is convex in z: a segment stays inside when both ends do (the end cell is
-  // excluded from the obstacle test, as in the base map, but not from the band).
+  // excluded from the obstacle test, as in the base map, but not from the envelope). The
+  // seen floor is not convex: sampled along the segment at a quarter column.
   [[nodiscard]] bool lineFree(const Vec3& a_w, const Vec3& b_w, bool inflated) const override {
-    if (inflated && (!inBand(a_w) || !inBand(b_w))) return false;
+    if (inflated) {
+      if (!inBand(a_w) || !inBand(b_w)) return false;
+      if (floor_ != nullptr) {
+        const double step = 0.25 * floor_->config().column_m;
+        const int n = std::max(1, static_cast<int>(std::ceil((b_w - a_w).norm() / step)));
+        for (int i = 0; i <= n; ++i)
+          if (!floor_->allows(a_w + (b_w - a_w) * (static_cast<double>(i) / n))) return false;
+      }
+    }
     return base_->lineFree(a_w, b_w, inflated);
   }
   [[nodiscard]] Aabb windowBounds() const override { return base_->windowBounds(); }
@@ -50,6 +66,7 @@ class FlightBandQuery final : public OccupancyQuery {
 
  private:
   const OccupancyQuery* base_;
+  const SeenFloor* floor_;
   double min_z_, max_z_;
 };
 

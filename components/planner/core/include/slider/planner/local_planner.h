@@ -35,16 +35,9 @@ struct LocalPlannerConfig {
   double corridor_slowdown = 1.2;    // a piece leaving its box is split and its time scaled by this, [1, 2]
   double check_dt_s = 0.01;          // dense check step (s), (0, 0.1]
   double yaw_view_dist_m = 3.0;      // within this remaining distance yaw turns to the goal yaw (m), [0, 100]
-  // Descent below the start height at most this slope of the horizontal distance flown
-  // (dz/dh), [0, 100] (100: off, the default). The LiDAR sees nothing below -7 deg and unknown
-  // is free, so a steeper descent drops into space never observed (garage: onto car roofs
-  // and shelf tops); below tan(7 deg) = 0.12 the robot's underside stays inside space seen
-  // earlier. Measured (forest seed 1, 200 s): 0.06 -> coverage 18 %, 0.12 -> 15 % at 131 s,
-  // off -> 37 %: the limit costs too much exploration to be on by default.
-  double max_descent_slope = 100.0;
   // true: while escaping from an inflated start the trajectory may not go deeper into the
   // inflated layer than the start (false: anything within start_escape_m of it is allowed).
-  bool escape_never_deeper = false;
+  bool escape_never_deeper = true;
   double start_escape_m = 0.5;       // start inside the inflated layer: this close to it the trajectory may cross the layer, never deeper than the start (m), [0, 5]
   double min_plan_dist_m = 0.05;     // closer than this to the local goal: hover there (m), (0, 1]
   // When A* cannot reach the local goal: false = brake and report kNoGuidePath (the robot is
@@ -99,7 +92,6 @@ struct TrajectoryCheck {
   bool collision_free = true;
   bool within_limits = true;
   double first_collision_s = -1.0;   // local time of the first colliding sample
-  bool blind_descent = false;        // a sample descends steeper than max_descent_slope (counts as a collision)
   double max_speed = 0.0, max_accel = 0.0, max_yaw_rate = 0.0;
 };
 
