@@ -2,7 +2,7 @@
 sliding_map:
   resolution_m: 0.1            # m, (0, 1]: cell edge
   window_size_m: [30, 30, 8]   # m per axis, >= resolution; odd cell count 2*round(s/(2*res))+1
-  inflation_radius_m: 0.3      # m, [0, 2.4] and <= 25 cells: robot radius
+  inflation_radius_m: 0.4      # m, [0, 2.4] and <= 25 cells: robot radius 0.3 + one cell (cell centres are inflated, the robot sphere touches voxel boxes: with 0.3 a centre 0.40 m over the ground, top 0.1, counts free and collides; forest seed 1 at 431 s)
   slide_threshold_m: 1.0       # m, (0, half the smallest window edge]: re-centre distance
   hits_to_occupy: 2            # scans, [1, 15]: hits before a cell is occupied (1 measured on seed 1: forest 200 s coverage 29 -> 37 %, but campus 4 collisions in 67 s vs 0 in 200 s with 2: kept at 2)
   misses_to_clear: 0           # scans, [0, 16]: 0 = no raycasting (cells leave only by sliding)

@@ -25,7 +25,7 @@ struct SlidingMapConfig {
   double resolution_m = 0.1;            // cell edge (m), (0, 1]
   Vec3 window_size_m = Vec3(30, 30, 8); // window edge per axis (m), >= resolution; rounded to an odd
                                         // cell count 2*round(size/(2*res))+1 (30 m -> 301 cells)
-  double inflation_radius_m = 0.3;      // robot radius (m), [0, 2.4] and <= 25 cells
+  double inflation_radius_m = 0.4;      // robot radius 0.3 + one cell (m), [0, 2.4] and <= 25 cells
   double slide_threshold_m = 1.0;       // re-centre when the robot is farther than this from the
                                         // window centre (m), (0, half the smallest window edge]
   int hits_to_occupy = 2;               // scans that must hit a cell before it is occupied, [1, 15]
