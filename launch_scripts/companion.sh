@@ -71,10 +71,12 @@ launch() {
 trap 'echo "companion: interrupted, stopping"; stop_all "$logdir"; exit 130' INT TERM
 
 echo "companion: ${onboard[*]}$([ $with_sim -eq 1 ] && echo " + sim") mode=$mode domain=$domain dds=$CYCLONEDDS_URI -> $logdir"
-# frontier checkpoints L_clu into the run's state/ folder: a supervisor restart resumes from it.
+# frontier and planner keep their state in the run's state/ folder (state_sets): a supervisor
+# restart resumes from it.
 mkdir -p "$run_dir/state"
 for c in "${onboard[@]}"; do
-  if [ "$c" = frontier ]; then launch frontier --set "frontier.checkpoint.file=$run_dir/state/frontier.fcrec"; else launch "$c"; fi
+  mapfile -d '' st < <(state_sets "$c" "$run_dir")
+  launch "$c" "${st[@]+"${st[@]}"}"
 done
 if [ $with_sim -eq 1 ]; then
   participants=$(IFS=,; echo "${onboard[*]}")

@@ -98,6 +98,16 @@ resolve_world_and_variant() {
   fi
 }
 
+# state_sets COMPONENT RUN_DIR: the --set overrides that keep a component's state in
+# RUN_DIR/state/ so that a supervisor restart resumes from it (frontier: L_clu checkpoint and
+# pose history; planner: the mission's home), NUL-separated like sets_for.
+state_sets() {
+  case "$1" in
+    frontier) printf -- '--set\0%s\0' "frontier.checkpoint.file=$2/state/frontier.fcrec" ;;
+    planner) printf -- '--set\0%s\0' "planner.home_file=$2/state/planner.home" ;;
+  esac
+}
+
 # sets_for COMPONENT: the --set overrides from the global array `sets` whose first key is
 # COMPONENT, NUL-separated as "--set" "key=value" pairs (read with mapfile -d '').
 sets_for() {

@@ -92,10 +92,12 @@ commit=$(git -C "$SLIDER_ROOT" rev-parse --short HEAD 2>/dev/null || echo unknow
 launch ground_station --set "ground_station.run_dir=$run_dir" --set "ground_station.run_label=$variant" \
   --set "ground_station.git_commit=$commit" \
   --set "ground_station.mission.time_limit_s=$time_limit" --set "ground_station.scene=$world"
-# frontier checkpoints L_clu into the run's state/ folder: a supervisor restart resumes from it.
+# frontier and planner keep their state in the run's state/ folder (state_sets): a supervisor
+# restart resumes from it.
 mkdir -p "$run_dir/state"
 for c in "${onboard[@]}"; do
-  if [ "$c" = frontier ]; then launch frontier --set "frontier.checkpoint.file=$run_dir/state/frontier.fcrec"; else launch "$c"; fi
+  mapfile -d '' st < <(state_sets "$c" "$run_dir")
+  launch "$c" "${st[@]+"${st[@]}"}"
 done
 if [ -n "$record_dir" ]; then
   supervise record "$logdir" "$record_bin" "${clock_args[@]}" --out "$record_dir" --scene "${world//[^A-Za-z0-9_.-]/_}"

@@ -4,7 +4,8 @@
 #
 #   scripts/netns_test.sh [--dds lan_multicast|lan_unicast] [--bin DIR] [--world W] [--seed N]
 #       [--mode lockstep|realtime|scaled:R] [--time-limit S] [--cut SECONDS] [--cut-at SECONDS]
-#       [--out DIR] [--compare RUN_DIR] [--probe] [--keep]
+#       [--out DIR] [--compare RUN_DIR] [--no-camera] [--set component.key=value ...]
+#       [--probe] [--keep]
 #
 # Mission mode (default): companion.sh --sim in the companion namespace, ground_station.sh in
 #   the other; waits for the mission end, checks the run report, prints the bytes/s across the
@@ -13,8 +14,11 @@
 #                checks the drone side keeps flying (odom keeps arriving and changing on the
 #                companion side), the ground station's mission time freezes, and it catches up
 #                when the link returns (its mission time advances again; recovery time printed).
-#   --compare D  print scripts/compare_runs of a single-host run D (run_sim.sh, same world and
-#                seed) next to this run, to compare the results.
+#   --compare D  print scripts/compare_runs of a single-host run D (run_sim.sh, same world,
+#                seed and --set options) next to this run and check the outcome is the same:
+#                the same targets found, no collision in either, exploration times within 10 %.
+#   --no-camera, --set  passed to companion.sh and ground_station.sh (each applies the keys of
+#                its own components), e.g. --set ground_station.mission.end_on_all_targets_found=true.
 # Probe mode (--probe): no mission, only the DDS probe (slider_dds_probe, which keeps running
 #   after its count: stopped with SIGINT after 6 s): discovery and
 #   delivery across the veth with the profile, traffic of a subscribed vs an unsubscribed
@@ -25,7 +29,7 @@ set -uo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 
 profile=lan_multicast bin="" world=forest seed=1 mode=lockstep time_limit=1800 cut=0 cut_at=60
-out="$ROOT/runs" probe=0 keep=0 compare=""
+out="$ROOT/runs" probe=0 keep=0 compare="" pass=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --dds) profile=$2; shift 2 ;;
@@ -38,9 +42,11 @@ while [ $# -gt 0 ]; do
     --cut-at) cut_at=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --compare) compare=$2; shift 2 ;;
+    --no-camera) pass+=(--no-camera); shift ;;
+    --set) pass+=(--set "$2"); shift 2 ;;
     --probe) probe=1; shift ;;
     --keep) keep=1; shift ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
     *) echo "netns_test: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -170,10 +176,12 @@ run_dir="$out/$run_id"
 mkdir -p "$run_dir/logs" || exit 2
 echo "netns_test: mission world=$world seed=$seed mode=$mode -> $run_dir"
 start_in "$NB" "$run_dir/logs/ground_station.sh.log" "$ROOT/launch_scripts/ground_station.sh" --dds "$profile" \
-  --domain "$domain" --run-dir "$run_dir" --mode "$mode" --world "$world" --seed "$seed" --time-limit "$time_limit"
+  --domain "$domain" --run-dir "$run_dir" --mode "$mode" --world "$world" --seed "$seed" --time-limit "$time_limit" \
+  "${pass[@]+"${pass[@]}"}"
 gs=$LAST_PID
 start_in "$NA" "$run_dir/logs/companion.sh.log" "$ROOT/launch_scripts/companion.sh" --dds "$profile" \
-  --domain "$domain" --run-dir "$run_dir" --mode "$mode" --world "$world" --seed "$seed" --sim
+  --domain "$domain" --run-dir "$run_dir" --mode "$mode" --world "$world" --seed "$seed" --sim \
+  "${pass[@]+"${pass[@]}"}"
 comp=$LAST_PID
 # Mission time as the ground station last printed it (status line "t=12.3s"), "" if none yet.
 gs_time() { tr '\r' '\n' <"$run_dir/logs/ground_station/ground_station.log" 2>/dev/null | grep -o 't=[0-9.]*s' | tail -n 1 | tr -d 'ts='; }
@@ -241,6 +249,18 @@ awk -F, 'NR > 2 { d = $2 - p; if (d > m) m = d } { p = $2 } END { if (NR > 2) pr
 if [ -n "$compare" ] && [ -f "$run_dir/report.json" ]; then
   echo "netns_test: single host ($compare) vs two namespaces ($run_dir):"
   python3 "$ROOT/scripts/compare_runs" --label single-host --label netns "$compare" "$run_dir"
+  same=$(python3 - "$compare/report.json" "$run_dir/report.json" <<'PY'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+def outcome(r):
+    t = r["table2"]
+    return t["targets_found_geometric"], r["safety"]["collisions"], t["exploration_time_s"]
+(ta, ca, ea), (tb, cb, eb) = outcome(a), outcome(b)
+ok = ta == tb and ca == 0 and cb == 0 and abs(ea - eb) <= 0.1 * max(ea, eb)
+print(f"{'yes' if ok else 'no'}: targets {ta} vs {tb}, collisions {ca} vs {cb}, exploration {ea:.1f} vs {eb:.1f} s")
+PY
+)
+  check "same outcome as on one host ($same)" [ "${same%%:*}" = yes ]
 fi
 echo "netns_test: $( [ $fail -eq 0 ] && echo PASSED || echo FAILED) (logs: $run_dir/logs/)"
 exit $fail
