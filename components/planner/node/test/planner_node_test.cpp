@@ -7,7 +7,6 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "bus.h"
 #include "process.h"
@@ -47,13 +46,6 @@ void feed(Bus& bus, const Vec3& p, int samples) {
   }
 }
 
-std::string slurp(const std::string& f) {
-  std::ifstream in(f);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 Vec3 parseHome(const std::string& f) {
   std::ifstream in(f);
   Vec3 h = Vec3::Constant(std::nan(""));
@@ -73,7 +65,7 @@ TEST(PlannerNode, HomeSurvivesARestartAndReturnHomeFliesThere) {
     first.signal(SIGKILL);
     first.wait(5s);
   }
-  EXPECT_TRUE((parseHome(home) - Vec3(1.0, 2.0, 1.5)).norm() < 1e-9) << slurp(home);
+  EXPECT_TRUE((parseHome(home) - Vec3(1.0, 2.0, 1.5)).norm() < 1e-9) << readFile(home);
 
   Process second = spawnPlanner(dir, domain, home, "second.log");
   auto& traj = bus.collect<msg::topics::PlanningTrajectory>();
@@ -98,7 +90,7 @@ TEST(PlannerNode, HomeSurvivesARestartAndReturnHomeFliesThere) {
       10s))
       << readFile(dir + "/second.log");
   EXPECT_NE(readFile(dir + "/second.log").find("restored from"), std::string::npos) << readFile(dir + "/second.log");
-  EXPECT_TRUE((parseHome(home) - Vec3(1.0, 2.0, 1.5)).norm() < 1e-9) << slurp(home);
+  EXPECT_TRUE((parseHome(home) - Vec3(1.0, 2.0, 1.5)).norm() < 1e-9) << readFile(home);
   second.signal(SIGINT);
   EXPECT_EQ(second.wait(5s), 0);
   std::filesystem::remove_all(dir);
@@ -113,7 +105,7 @@ TEST(PlannerNode, MalformedHomeFileIsReportedAndReplaced) {
   Process p = spawnPlanner(dir, domain, home, "planner.log");
   feed(bus, Vec3(3.0, -1.0, 2.0), 10);
   ASSERT_TRUE(bus.spinUntil([&] { return (parseHome(home) - Vec3(3.0, -1.0, 2.0)).norm() < 1e-9; }, 10s))
-      << slurp(home) << readFile(dir + "/planner.log");
+      << readFile(home) << readFile(dir + "/planner.log");
   const std::string log = readFile(dir + "/planner.log");
   EXPECT_NE(log.find("home file " + home + " is not 'x y z'"), std::string::npos) << log;
   p.signal(SIGINT);
