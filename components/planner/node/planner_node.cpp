@@ -110,6 +110,21 @@ class PlannerNode {
 
  private:
   void onMap(const core::MapUpdate& u, bool state_topic = false) {
+    // A restarted sliding_map numbers map/update from 1 again and starts with an empty window:
+    // what the old map had seen is gone, so the seen floor (what the map has had in view) is
+    // cleared too, or the planner would descend into space the new map has not seen.
+    if (!state_topic) {
+      if (have_map_seq_ && u.seq + 10 < last_map_seq_ && seen_floor_) {
+        const core::SeenFloorConfig cfg = seen_floor_->config();
+        seen_floor_.emplace(cfg);
+        have_sweep_ = false;
+        ctx_.stats().add("planner.seen_floor_resets");
+        log::warn("planner: map/update numbering restarted ({} -> {}): sliding_map restarted, seen floor cleared",
+                  last_map_seq_, u.seq);
+      }
+      last_map_seq_ = u.seq;
+      have_map_seq_ = true;
+    }
     const auto r = state_topic ? replica_.applyKeyframe(u) : replica_.applyUpdate(u);
     if (!r.ok()) {
       ctx_.stats().add(std::string("map.") + map::toString(r.status));
@@ -248,6 +263,8 @@ class PlannerNode {
   double sweep_period_s_ = 0.1;
   node::TimeNs last_sweep_ns_ = 0;
   bool have_sweep_ = false;
+  std::uint32_t last_map_seq_ = 0;  // last map/update seq (a restarted sliding_map starts again at 1)
+  bool have_map_seq_ = false;
   core::FlightEnvelopeQuery map_{replica_, -1e4, 1e4};
   core::TopoGraph graph_;
   std::unique_ptr<TopoGraphPaths> paths_;

@@ -113,5 +113,41 @@ TEST(PlannerNode, MalformedHomeFileIsReportedAndReplaced) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(PlannerNode, SlidingMapRestartClearsTheSeenFloor) {
+  // map/update numbered 1..40 by one writer, then from 1 again by a new one (a restarted
+  // sliding_map, empty window): the space the old map had in view is no longer known, so the
+  // seen floor is cleared.
+  const std::string dir = tempDir("slider_planner");
+  const std::uint32_t domain = randomDomain();
+  Bus bus(domain);
+  Process p = spawnPlanner(dir, domain, dir + "/planner.home", "planner.log");
+  feed(bus, Vec3(0.0, 0.0, 1.5), 5);
+  auto send = [&](dds::Writer<msg::topics::MapUpdates>& w, Bus& b, std::uint32_t k) {
+    core::MapUpdate u;
+    u.stamp_ns = 2'000'000'000 + k * 100'000'000LL;
+    u.keyframe = true;
+    u.resolution_m = 0.1;
+    u.inflation_radius_m = 0.4;
+    u.window_size_i = core::Vec3i(301, 301, 81);
+    u.window_center_i = core::Vec3i(0, 0, 15);
+    w.write(u);  // the writer numbers its samples from 1
+    b.spinFor(10ms);
+  };
+  auto& first = bus.writer<msg::topics::MapUpdates>();
+  ASSERT_TRUE(bus.spinUntil([&] { return first.matchedReaders() > 0; }, 10s));
+  for (std::uint32_t k = 1; k <= 40; ++k) send(first, bus, k);
+  bus.spinFor(300ms);
+  EXPECT_EQ(readFile(dir + "/planner.log").find("seen floor cleared"), std::string::npos) << readFile(dir + "/planner.log");
+  Bus restarted(domain);
+  auto& second = restarted.writer<msg::topics::MapUpdates>();
+  ASSERT_TRUE(restarted.spinUntil([&] { return second.matchedReaders() > 0; }, 10s));
+  send(second, restarted, 41);
+  EXPECT_TRUE(bus.spinUntil([&] { return readFile(dir + "/planner.log").find("seen floor cleared") != std::string::npos; }, 5s))
+      << readFile(dir + "/planner.log");
+  p.signal(SIGINT);
+  EXPECT_EQ(p.wait(5s), 0);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace slider::test
