@@ -1,5 +1,6 @@
 // End-to-end missions: the whole stack, each component a real process, in lockstep on the
 // forest world. Asserts on outcomes only (safety, health, targets found), never on times.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -66,9 +67,17 @@ TEST(MissionQuick, LockstepTwiceWithOneSeedGivesTheSameTrajectory) {
   const auto& ta = a.report["series"]["trajectory"];
   const auto& tb = b.report["series"]["trajectory"];
   ASSERT_GT(ta.size(), 200u) << "too short a flight to compare";
-  ASSERT_EQ(ta.size(), tb.size());
+  // The ground station may or may not log the odometry stamped exactly at the time limit
+  // before it ends the mission (clock tick and odometry of the last step race; seen once on a
+  // loaded machine: 251 vs 250 samples, same distance): at most that one last sample differs.
+  const std::size_t n = std::min(ta.size(), tb.size());
+  ASSERT_LE(std::max(ta.size(), tb.size()) - n, 1u);
+  const auto& longer = ta.size() > n ? ta : tb;
+  if (longer.size() > n) {
+    EXPECT_GE(longer[n][0].get<double>(), 25.0 - 1e-6) << "the extra sample is not the last one";
+  }
   double moved = 0.0;
-  for (std::size_t i = 0; i < ta.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     ASSERT_EQ(ta[i], tb[i]) << "runs diverge at sample " << i << " (t = " << ta[i][0] << " s)";
     if (i > 0) moved += std::hypot(ta[i][1].get<double>() - ta[i - 1][1].get<double>(), ta[i][2].get<double>() - ta[i - 1][2].get<double>());
   }
