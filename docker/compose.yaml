@@ -7,6 +7,7 @@
 # Variables (all optional):
 #   SLIDER_IMAGE (slider-dds:latest)   SLIDER_DOMAIN (0)     SLIDER_RUN_ID (compose)
 #   SLIDER_WORLD (forest)   SLIDER_SEED (1)   SLIDER_TARGET_SEED (7)   SLIDER_TIME_LIMIT_S (1800)
+#   SLIDER_END_ON_ALL_TARGETS (false): true ends the mission when every target is found
 #   SLIDER_RUNS: run-report volume: a named volume (default "runs") or a host directory
 #   SLIDER_CYCLONEDDS_URI: Cyclone config (default the bridge profile in the image)
 # Supervision: restart: on-failure restarts a component that crashes or is killed (non-zero
@@ -75,6 +76,8 @@ services:
       - ground_station.scene=${SLIDER_WORLD:-forest}
       - --set
       - ground_station.mission.time_limit_s=${SLIDER_TIME_LIMIT_S:-1800}
+      - --set
+      - ground_station.mission.end_on_all_targets_found=${SLIDER_END_ON_ALL_TARGETS:-false}
       - --set    # lockstep: diag/stats come once per second of sim time (as run_sim.sh sets it)
       - ground_station.health.lost_timeout_s=10
     volumes:

@@ -8,11 +8,15 @@
 #   4. builds slider-dds:latest from docker/Dockerfile (DOCKER_BUILDKIT=0) from a clean copy of
 #      the repository (tracked + untracked, not ignored: no build/, no runs/)
 #   5. brings docker/compose.yaml up with docker/compose.host.yaml (host network), waits for the
-#      ground station to end the forest mission, checks the run report
+#      ground station to end the forest mission (on the last target, or at the time limit with
+#      --full-time), checks the run report: every target found, no collision, no limit violation
 #   6. tears everything down (containers, network, volumes, dockerd)
 #
 #   scripts/compose_test.sh [--world W] [--seed N] [--time-limit S] [--jobs N] [--out DIR]
-#       [--skip-build] [--no-load-wait] [--smoke] [--prebuilt [DIR]]
+#       [--skip-build] [--no-load-wait] [--smoke] [--prebuilt [DIR]] [--full-time] [--compare RUN]
+#   --full-time    fly to the time limit (default: the mission ends when every target is found)
+#   --compare RUN  also check the same outcome as a single-host run folder RUN (run_sim.sh, same
+#                  world and seed): the same targets, no collision in either, exploration within 10 %
 #   --skip-build   use the slider-dds:latest already in the private engine's store
 #   --smoke        no mission: builds only slider_dds_probe (BUILD_TESTS=ON) and checks two
 #                  containers of the image talk over DDS through the host-network override
@@ -23,6 +27,7 @@
 set -uo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 world=forest seed=1 time_limit=1800 jobs=2 out="$ROOT/runs" skip_build=0 load_wait=1 smoke=0 prebuilt=""
+all_targets=true compare=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --world) world=$2; shift 2 ;;
@@ -34,7 +39,9 @@ while [ $# -gt 0 ]; do
     --no-load-wait) load_wait=0; shift ;;
     --smoke) smoke=1; shift ;;
     --prebuilt) if [ $# -gt 1 ] && [ "${2#--}" = "$2" ]; then prebuilt=$2; shift 2; else prebuilt="$ROOT/build/release/bin"; shift; fi ;;
-    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
+    --full-time) all_targets=false; shift ;;
+    --compare) compare=$2; shift 2 ;;
+    -h|--help) sed -n '2,27p' "$0"; exit 0 ;;
     *) echo "compose_test: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -170,7 +177,8 @@ mkdir -p "$out"
 out=$(cd "$out" && pwd)
 logfile="$out/$run_id.compose.log"
 export SLIDER_DOMAIN=$domain SLIDER_RUN_ID=$run_id SLIDER_WORLD=$world SLIDER_SEED=$seed \
-  SLIDER_TARGET_SEED=$((seed + 6)) SLIDER_TIME_LIMIT_S=$time_limit SLIDER_RUNS=$out SLIDER_IMAGE=$image
+  SLIDER_TARGET_SEED=$((seed + 6)) SLIDER_TIME_LIMIT_S=$time_limit SLIDER_RUNS=$out SLIDER_IMAGE=$image \
+  SLIDER_END_ON_ALL_TARGETS=$all_targets
 say "compose up: project $project, domain $domain, world $world, seed $seed -> $out/$run_id"
 "$COMPOSE" -p "$project" "${compose_files[@]}" up -d --no-build || { say "compose up failed"; exit 1; }
 gs=$("$COMPOSE" -p "$project" "${compose_files[@]}" ps -q ground_station)
@@ -183,7 +191,8 @@ while [ $((SECONDS - t0)) -lt $((time_limit + 600)) ]; do
   fi
   sleep 5
 done
-say "ground station exit code ${rc:-none (timed out)} after $((SECONDS - t0)) s"
+wall=$((SECONDS - t0))
+say "ground station exit code ${rc:-none (timed out)} after $wall s (wall)"
 "$COMPOSE" -p "$project" "${compose_files[@]}" ps
 restarts=$("$DOCKER" inspect -f '{{.Name}} {{.RestartCount}}' $("$COMPOSE" -p "$project" "${compose_files[@]}" ps -q) | awk '$2 > 0')
 [ -n "$restarts" ] && say "restarts: $restarts"
@@ -191,6 +200,12 @@ fail=0
 [ "$rc" = 0 ] || { say "FAIL ground station did not end the mission with exit 0"; fail=1; }
 if [ -f "$out/$run_id/report.md" ] && [ -f "$out/$run_id/report.json" ]; then
   say "report: $out/$run_id/report.md"; sed -n '1,30p' "$out/$run_id/report.md"
+  # Outcome checks on the report, not on times: every target, no collision, no limit violation
+  # (and, with --compare, the single-host run's outcome).
+  checks=(--outcome); runs=("$out/$run_id") labels=(--label compose)
+  [ -n "$compare" ] && { checks+=(--same-outcome); runs=("$compare" "$out/$run_id"); labels=(--label single-host --label compose); }
+  python3 "$ROOT/scripts/compare_runs" "${labels[@]}" "${checks[@]}" "${runs[@]}" | tee "$out/$run_id/compare.md" \
+    || { say "FAIL outcome checks (above)"; fail=1; }   # pipefail: compare_runs' status
 else
   say "FAIL no run report in $out/$run_id"; fail=1
 fi

@@ -248,19 +248,10 @@ echo "netns_test: link traffic over ${dur}s: companion->ground $((tx1 - tx0)) B 
 awk -F, 'NR > 2 { d = $2 - p; if (d > m) m = d } { p = $2 } END { if (NR > 2) print "netns_test: peak companion->ground " m " B/s" }' "$run_dir/link.csv"
 if [ -n "$compare" ] && [ -f "$run_dir/report.json" ]; then
   echo "netns_test: single host ($compare) vs two namespaces ($run_dir):"
-  python3 "$ROOT/scripts/compare_runs" --label single-host --label netns "$compare" "$run_dir"
-  same=$(python3 - "$compare/report.json" "$run_dir/report.json" <<'PY'
-import json, sys
-a, b = (json.load(open(f)) for f in sys.argv[1:3])
-def outcome(r):
-    t = r["table2"]
-    return t["targets_found_geometric"], r["safety"]["collisions"], t["exploration_time_s"]
-(ta, ca, ea), (tb, cb, eb) = outcome(a), outcome(b)
-ok = ta == tb and ca == 0 and cb == 0 and abs(ea - eb) <= 0.1 * max(ea, eb)
-print(f"{'yes' if ok else 'no'}: targets {ta} vs {tb}, collisions {ca} vs {cb}, exploration {ea:.1f} vs {eb:.1f} s")
-PY
-)
-  check "same outcome as on one host ($same)" [ "${same%%:*}" = yes ]
+  python3 "$ROOT/scripts/compare_runs" --label single-host --label netns --same-outcome "$compare" "$run_dir" \
+    | tee "$run_dir/compare.md"
+  same=$(grep '^same outcome' "$run_dir/compare.md")
+  check "${same:-same outcome: no comparison}" [ "${same#same outcome yes}" != "$same" ]
 fi
 echo "netns_test: $( [ $fail -eq 0 ] && echo PASSED || echo FAILED) (logs: $run_dir/logs/)"
 exit $fail
