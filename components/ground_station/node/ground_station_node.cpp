@@ -271,7 +271,7 @@ class GroundStationNode {
     std::vector<std::filesystem::path> logs(restart_logs_.begin(), restart_logs_.end());
     if (logs.empty()) logs = defaultRestartLogs(run_dir_);
     in.supervisor = readRestartLogs(logs);
-    for (const auto& t : ctx_.receivedTraffic()) in.traffic.push_back({t.topic, t.samples, t.bytes});
+    in.traffic = ctx_.receivedTraffic();
     in.traffic_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_wall_).count();
     for (const auto& b : in.supervisor.bad_lines) std::cerr << "[report] restarts.log: " << b << std::endl;
     try {

@@ -142,7 +142,10 @@ class PlannerNode {
       return;
     }
     if (!have_home_) setHome(o.pose_w.position);
-    if (seen_floor_ && (!have_sweep_ || o.stamp_ns - last_sweep_ns_ >= static_cast<node::TimeNs>(sweep_period_s_ * 1e9))) {
+    // A stamp that went back (a restarted simulator's clock) sweeps at once instead of
+    // waiting until the clock passes the old stamp.
+    const node::TimeNs since = o.stamp_ns - last_sweep_ns_;
+    if (seen_floor_ && (!have_sweep_ || since < 0 || since >= static_cast<node::TimeNs>(sweep_period_s_ * 1e9))) {
       auto t = ctx_.stats().time("planner.seen_floor");
       seen_floor_->addSensorPose(o.pose_w.position);
       last_sweep_ns_ = o.stamp_ns;

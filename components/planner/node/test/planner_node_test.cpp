@@ -149,5 +149,41 @@ TEST(PlannerNode, SlidingMapRestartClearsTheSeenFloor) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(PlannerNode, SeenFloorKeepsSweepingWhenTheOdometryStampGoesBack) {
+  // Odometry stamped 1.0..1.98 s, then from 0.1 s again (a restarted simulator's clock): the
+  // planner sweeps its seen floor at every new stamp period either way (stage planner.seen_floor
+  // on diag/stats), it does not wait for the clock to pass the old stamps.
+  const std::string dir = tempDir("slider_planner");
+  const std::uint32_t domain = randomDomain();
+  Bus bus(domain);
+  auto& stats = bus.collect<msg::topics::DiagStats>();
+  Process p = spawnPlanner(dir, domain, dir + "/planner.home", "planner.log");
+  feed(bus, Vec3(0.0, 0.0, 1.5), 50);  // 1.00..1.98 s: one sweep per 0.1 s
+  auto sweeps = [&] {
+    std::uint64_t n = 0;
+    for (const auto& s : stats)
+      if (s.component == "planner")
+        for (const auto& st : s.stages)
+          if (st.name == "planner.seen_floor") n = std::max(n, st.count);
+    return n;
+  };
+  ASSERT_TRUE(bus.spinUntil([&] { return sweeps() >= 9; }, 10s)) << readFile(dir + "/planner.log");
+  const std::uint64_t before = sweeps();
+  auto& odom_w = bus.writer<msg::topics::Odom>();
+  for (int k = 0; k < 25; ++k) {  // 0.10..0.58 s, all before the last sweep's stamp
+    core::Odometry o;
+    o.stamp_ns = 100'000'000 + k * 20'000'000LL;
+    o.seq = static_cast<std::uint32_t>(100 + k);
+    o.pose_w.position = Vec3(2.0, 0.0, 1.5);
+    odom_w.write(o);
+    bus.spinFor(20ms);
+  }
+  EXPECT_TRUE(bus.spinUntil([&] { return sweeps() >= before + 4; }, 5s))
+      << "sweeps " << before << " -> " << sweeps() << "\n" << readFile(dir + "/planner.log");
+  p.signal(SIGINT);
+  EXPECT_EQ(p.wait(5s), 0);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace slider::test

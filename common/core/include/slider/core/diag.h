@@ -24,6 +24,14 @@ struct NamedValue {
   bool operator==(const NamedValue&) const = default;
 };
 
+// What one process received on one subscribed topic (serialized payload, no RTPS overhead):
+// the ground station's counts are what crosses the link toward the ground in a split deployment.
+struct TopicTraffic {
+  std::string topic;
+  std::uint64_t samples = 0, bytes = 0;
+  bool operator==(const TopicTraffic&) const = default;
+};
+
 struct ComponentStats {
   TimeNs stamp_ns = 0;                 // mission time
   std::uint32_t seq = 0;

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "slider/core/clock.h"
+#include "slider/core/diag.h"
 #include "slider/core/mission.h"
 #include "slider/dds/executor.h"
 #include "slider/dds/reader.h"
@@ -86,16 +87,12 @@ class Context {
 
   // What this process has received, per subscribed topic (bytes only after
   // countReceivedBytes(): the ground station counts what would cross the radio link).
-  struct TopicTraffic {
-    std::string topic;
-    std::uint64_t samples = 0, bytes = 0;
-  };
   void countReceivedBytes() {
     count_bytes_ = true;
     for (auto* r : readers_) r->setCountBytes(true);
   }
-  [[nodiscard]] std::vector<TopicTraffic> receivedTraffic() const {
-    std::vector<TopicTraffic> out;
+  [[nodiscard]] std::vector<core::TopicTraffic> receivedTraffic() const {
+    std::vector<core::TopicTraffic> out;
     for (const auto* r : readers_) out.push_back({r->topicName(), r->received(), r->receivedBytes()});
     return out;
   }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "slider/core/diag.h"
 #include "slider/core/frontier.h"
 #include "slider/ground_station/health_monitor.h"
 #include "slider/ground_station/metrics.h"
@@ -28,13 +29,6 @@ struct ReportConfig {
   void validate() const;
 };
 
-// What the ground station received on one topic (serialized payload, no RTPS overhead):
-// in a split deployment this is what crosses the link toward the ground.
-struct TopicTraffic {
-  std::string topic;
-  std::uint64_t samples = 0, bytes = 0;
-};
-
 struct ReportInput {
   std::string run_id;                  // directory name: [A-Za-z0-9._-]+, not "." / ".."
   std::string method = "SLIDER";       // method / config label (compare_runs column)
@@ -47,7 +41,7 @@ struct ReportInput {
   std::vector<core::FrontierCluster> frontiers;   // final frontier clusters (for the top view)
   // The launch scripts' restarts.log files (readRestartLogs); no file read = count unknown.
   SupervisorLog supervisor;
-  std::vector<TopicTraffic> traffic;   // per subscribed topic; empty = not counted
+  std::vector<core::TopicTraffic> traffic;   // per subscribed topic; empty = not counted
   double traffic_wall_s = 0.0;         // wall-clock seconds the counts cover
 };
 
