@@ -1,3 +1,4 @@
+#include <cmath>
 #include "slider/node/stats.h"
 
 #include <sys/resource.h>
@@ -114,6 +115,8 @@ core::ComponentStats Stats::snapshot(std::int64_t stamp_ns) {
   }
   for (const auto& [name, b] : bytes_) out.memory_bytes.push_back({name, b});
   for (const auto& [name, c] : counters_) out.counters.push_back({name, c});
+  // Cumulative CPU time of the process (all threads), for the report's CPU per simulated second.
+  out.counters.push_back({std::string(core::kProcessCpuMsCounter), static_cast<std::uint64_t>(std::llround(cpu * 1000.0))});
   return out;
 }
 

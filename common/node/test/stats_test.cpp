@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <ctime>
+
 #include "slider/node/stats.h"
 
 namespace slider::node {
@@ -30,8 +32,16 @@ TEST(Stats, BytesCountersAndProcessFigures) {
   EXPECT_EQ(snap.component, "frontier");
   ASSERT_EQ(snap.memory_bytes.size(), 1u);
   EXPECT_EQ(snap.memory_bytes[0].value, 1234u);
-  ASSERT_EQ(snap.counters.size(), 1u);
+  ASSERT_EQ(snap.counters.size(), 2u);
+  EXPECT_EQ(snap.counters[0].name, "dropped.nan");
   EXPECT_EQ(snap.counters[0].value, 3u);
+  // The process's cumulative CPU time: it grows by the CPU time spent between two snapshots.
+  EXPECT_EQ(snap.counters[1].name, core::kProcessCpuMsCounter);
+  volatile double a = 0;
+  for (const std::clock_t c0 = std::clock(); std::clock() - c0 < 30 * CLOCKS_PER_SEC / 1000;) a = a + 1;
+  const auto later = s.snapshot(0);
+  EXPECT_GE(later.counters[1].value, snap.counters[1].value + 29) << "30 ms of CPU in a busy loop";
+  EXPECT_LE(later.counters[1].value, snap.counters[1].value + 1000);
   EXPECT_GT(snap.rss_bytes, 0u);
   EXPECT_GE(snap.peak_rss_bytes, snap.rss_bytes / 2);
   EXPECT_GT(snap.pid, 0);

@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <unistd.h>
 
 #include "slider/ground_station/health_monitor.h"
@@ -231,6 +232,8 @@ class GroundStationNode {
 
   void tick(core::TimeNs now) {
     const auto cmds = mission_->update(now);
+    if (!mission_wall_start_ && mission_->status(now).state != core::MissionState::kWaiting)
+      mission_wall_start_ = std::chrono::steady_clock::now();
     if (!cmds.empty()) publishStatus(now);
     for (const auto& e : health_->update(wallNs())) logEvent(e);
     if (status_period_s_ > 0.0 && core::toSec(now - last_status_line_ns_) >= status_period_s_) {
@@ -273,6 +276,8 @@ class GroundStationNode {
     in.supervisor = readRestartLogs(logs);
     in.traffic = ctx_.receivedTraffic();
     in.traffic_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_wall_).count();
+    if (mission_wall_start_)
+      in.mission_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - *mission_wall_start_).count();
     for (const auto& b : in.supervisor.bad_lines) std::cerr << "[report] restarts.log: " << b << std::endl;
     try {
       const ReportFiles files = ReportWriter{report_cfg_}.write(in);
@@ -286,6 +291,7 @@ class GroundStationNode {
 
   node::Context& ctx_;
   std::chrono::steady_clock::time_point started_wall_ = std::chrono::steady_clock::now();
+  std::optional<std::chrono::steady_clock::time_point> mission_wall_start_;   // first tick past kWaiting
   std::string run_dir_ = "runs/manual";
   std::string run_label_ = "SLIDER";
   std::string scene_;

@@ -169,6 +169,18 @@ void MetricsAccumulator::onStats(const core::ComponentStats& st) {
   p.peak_rss_bytes = std::max({p.peak_rss_bytes, st.rss_bytes, st.peak_rss_bytes});
   p.last_rss_bytes = st.rss_bytes;
   if (std::isfinite(st.cpu_percent)) p.peak_cpu_percent = std::max(p.peak_cpu_percent, st.cpu_percent);
+  for (const auto& c : st.counters) {
+    if (c.name != core::kProcessCpuMsCounter) continue;
+    // A counter that went down is a restarted process: its whole count is new CPU time.
+    auto [cit, first] = last_cpu_ms_.try_emplace(st.component, 0);
+    const std::uint64_t delta_ms = c.value >= cit->second ? c.value - cit->second : c.value;
+    cit->second = c.value;
+    if (std::isnan(p.cpu_s)) p.cpu_s = 0.0, p.mission_cpu_s = 0.0;
+    p.cpu_s += static_cast<double>(delta_ms) / 1000.0;
+    // The CPU since the previous sample counts for the mission when this sample is inside it
+    // (the first sample after the start carries up to one stats period from before it).
+    if (!first && inMission(st.stamp_ns)) p.mission_cpu_s += static_cast<double>(delta_ms) / 1000.0;
+  }
   push(p.series, ValuePoint{t, static_cast<double>(st.rss_bytes)});
 }
 

@@ -55,6 +55,24 @@ void series(JsonWriter& j, const std::vector<ValuePoint>& s) {
   j.endArray();
 }
 
+// Compute figures of a run: simulated vs wall time of the mission and CPU per simulated second.
+struct ComputeSummary {
+  double sim_s = kNaN, wall_s = kNaN, realtime_factor = kNaN;
+  double mission_cpu_s = kNaN, cpu_per_sim_s = kNaN;   // every process together
+};
+
+ComputeSummary computeSummary(const ReportInput& in) {
+  const RunMetrics& m = in.metrics;
+  ComputeSummary c;
+  if (m.mission_started && std::isfinite(m.started_s) && std::isfinite(m.ended_s)) c.sim_s = m.ended_s - m.started_s;
+  c.wall_s = in.mission_wall_s;
+  if (c.sim_s > 0 && c.wall_s > 0) c.realtime_factor = c.sim_s / c.wall_s;
+  for (const auto& p : m.processes)
+    if (std::isfinite(p.mission_cpu_s)) c.mission_cpu_s = (std::isfinite(c.mission_cpu_s) ? c.mission_cpu_s : 0.0) + p.mission_cpu_s;
+  if (c.sim_s > 0) c.cpu_per_sim_s = c.mission_cpu_s / c.sim_s;
+  return c;
+}
+
 }  // namespace
 
 void ReportConfig::validate() const {
@@ -251,6 +269,8 @@ std::string ReportWriter::toJson(const ReportInput& in, const std::vector<std::s
     j.field("peak_rss_bytes", p.peak_rss_bytes);
     j.field("last_rss_bytes", p.last_rss_bytes);
     j.field("peak_cpu_percent", p.peak_cpu_percent);
+    j.field("cpu_s", p.cpu_s);
+    j.field("mission_cpu_s", p.mission_cpu_s);
     j.key("series");
     series(j, p.series);
     j.endObject();
@@ -362,6 +382,15 @@ std::string ReportWriter::toJson(const ReportInput& in, const std::vector<std::s
   j.field("series_points_dropped", s.series_points_dropped);
   j.endObject();
 
+  const ComputeSummary cs = computeSummary(in);
+  j.key("compute").beginObject();
+  j.field("mission_sim_s", cs.sim_s);
+  j.field("mission_wall_s", cs.wall_s);
+  j.field("realtime_factor", cs.realtime_factor);
+  j.field("mission_cpu_s", cs.mission_cpu_s);
+  j.field("cpu_per_sim_s", cs.cpu_per_sim_s);
+  j.endObject();
+
   j.key("traffic").beginObject();
   j.field("wall_s", in.traffic_wall_s);
   j.key("topics").beginArray();
@@ -453,6 +482,20 @@ std::string ReportWriter::toMarkdown(const ReportInput& in, const std::vector<st
       << num(s.mean_ms, 3) << " | " << num(s.p50_ms, 3) << " | " << num(s.p95_ms, 3) << " | " << num(s.max_ms, 3) << " | "
       << num(s.sampled_std_ms, 3) << " | " << s.restarts << " |\n";
   if (m.stages.empty()) o << "| - | - | - | - | - | - | - | - | - | - |\n";
+
+  const ComputeSummary cs = computeSummary(in);
+  o << "\n## Compute\n\nMission: " << num(cs.sim_s, 1) << " s of simulated time in " << num(cs.wall_s, 1)
+    << " s of wall time (real-time factor " << num(cs.realtime_factor, 2) << "); all processes together "
+    << num(cs.cpu_per_sim_s, 3) << " CPU-s per simulated second.\n\n"
+       "| Process | CPU in mission (s) | CPU per sim s | Share (%) | CPU whole run (s) |\n|---|---|---|---|---|\n";
+  for (const auto& p : m.processes)
+    o << "| " << cell(p.component) << " | " << num(p.mission_cpu_s, 1) << " | "
+      << num(cs.sim_s > 0 ? p.mission_cpu_s / cs.sim_s : kNaN, 3) << " | "
+      << num(cs.mission_cpu_s > 0 ? 100.0 * p.mission_cpu_s / cs.mission_cpu_s : kNaN, 1) << " | " << num(p.cpu_s, 1)
+      << " |\n";
+  if (m.processes.empty()) o << "| - | - | - | - | - |\n";
+  o << "\nCPU = each process's CPU time (every thread) from its diag/stats counter `process.cpu_ms` (restarts "
+       "added up); a process that does not publish diag/stats is not in the table.\n";
 
   o << "\n## Targets\n\n";
   o << "- Found: AprilTag " << m.found_perception << "/" << m.targets_total << ", geometric model " << m.found_geometric

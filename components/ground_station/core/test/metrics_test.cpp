@@ -91,6 +91,29 @@ TEST(Metrics, MemoryTableIIIAndSafety) {
   EXPECT_NEAR(m.trajectory.back().t_s, 60.0, 1e-6);
 }
 
+TEST(Metrics, ProcessCpuFromTheCounterWithRestartsAddedUp) {
+  MetricsAccumulator acc{MetricsConfig{}};
+  acc.onMissionStatus(test::missionAt(10.0));   // running since 5 s
+  auto sample = [&](double t, std::uint64_t cpu_ms, std::int32_t pid) {
+    core::ComponentStats s = test::stats("planner", t, pid);
+    s.counters = {{"planner.goal_new", 3}, {std::string(core::kProcessCpuMsCounter), cpu_ms}};
+    acc.onStats(s);
+  };
+  sample(2.0, 1500, 100);   // before the start: whole run only
+  sample(6.0, 1900, 100);   // +0.4 s
+  sample(7.0, 2400, 100);   // +0.5 s
+  sample(8.0, 300, 101);    // restarted: its 0.3 s are new
+  sample(9.0, 800, 101);    // +0.5 s
+  const RunMetrics m = acc.snapshot(core::fromSec(10.0));
+  ASSERT_EQ(m.processes.size(), 1u);
+  EXPECT_NEAR(m.processes[0].cpu_s, 1.5 + 0.4 + 0.5 + 0.3 + 0.5, 1e-9);
+  EXPECT_NEAR(m.processes[0].mission_cpu_s, 0.4 + 0.5 + 0.3 + 0.5, 1e-9);
+  // A component that never sends the counter has no CPU figure (NaN, "-" in the report).
+  MetricsAccumulator none{MetricsConfig{}};
+  none.onStats(core::ComponentStats{.component = "viewpoint"});
+  EXPECT_TRUE(std::isnan(none.snapshot(0).processes.at(0).cpu_s));
+}
+
 TEST(Metrics, OnlySamplesInsideTheMissionAreIntegrated) {
   MetricsAccumulator acc{MetricsConfig{}};
   core::Odometry o;

@@ -57,6 +57,7 @@ ReportInput syntheticInput(const std::string& run_id) {
   in.health = hm.components();
   in.health_events = hm.events();
   in.frontiers = test::someFrontiers();
+  in.mission_wall_s = 30.0;   // the 60 s mission at twice real time
   return in;
 }
 
@@ -91,6 +92,12 @@ TEST(ReportWriter, WritesJsonMarkdownAndPlots) {
   EXPECT_EQ(j["frontiers"].size(), 3u);
   EXPECT_TRUE(j["table3"]["columns"][3]["present"] == false);
   EXPECT_TRUE(j["targets"]["truth"][3]["seen_s"].is_null());   // NaN -> null
+  // Compute: 4 processes at 10 % of a core; samples at 5..65 s carry 61 s of CPU deltas each.
+  EXPECT_NEAR(j["compute"]["mission_sim_s"].get<double>(), 60.0, 1e-9);
+  EXPECT_NEAR(j["compute"]["realtime_factor"].get<double>(), 2.0, 1e-9);
+  EXPECT_NEAR(j["compute"]["mission_cpu_s"].get<double>(), 4 * 6.1, 1e-9);
+  EXPECT_NEAR(j["compute"]["cpu_per_sim_s"].get<double>(), 4 * 6.1 / 60.0, 1e-9);
+  EXPECT_NEAR(j["memory"]["processes"][0]["cpu_s"].get<double>(), 7.0, 1e-9);
 
   const std::string md = slurp(f.markdown);
   EXPECT_NE(md.find("## Table II"), std::string::npos);
@@ -106,6 +113,11 @@ TEST(ReportWriter, WritesJsonMarkdownAndPlots) {
   EXPECT_NE(md.find("## Health"), std::string::npos);
   EXPECT_NE(md.find("Restarts in total: 0"), std::string::npos);
   EXPECT_NE(md.find("| 1 | 0 | 0 |"), std::string::npos);   // safety row: 1 collision
+  EXPECT_NE(md.find("Mission: 60.0 s of simulated time in 30.0 s of wall time (real-time factor 2.00); all processes "
+                    "together 0.407 CPU-s per simulated second."),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| frontier | 6.1 | 0.102 | 25.0 | 7.0 |"), std::string::npos) << md;
 
   // Plots: exist, expected size, not blank.
   ASSERT_EQ(f.plots.size(), 3u + 4u);

@@ -81,6 +81,7 @@ inline core::ComponentStats stats(const std::string& component, double t_s, std:
   const auto n = static_cast<std::uint64_t>(t_s);   // one update per second
   s.rss_bytes = (20 + n / 10) * 1024 * 1024;
   s.peak_rss_bytes = s.rss_bytes;
+  s.counters.push_back({std::string(core::kProcessCpuMsCounter), 100 * n});   // 10 % of a core
   core::StageTiming st;
   st.count = n;
   if (component == "frontier") {

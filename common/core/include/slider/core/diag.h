@@ -2,6 +2,7 @@
 // Health and performance figures that every component publishes on diag/stats.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "slider/core/time.h"
@@ -31,6 +32,9 @@ struct TopicTraffic {
   std::uint64_t samples = 0, bytes = 0;
   bool operator==(const TopicTraffic&) const = default;
 };
+
+// Counter every component's diag/stats carries: the process's cumulative CPU time (all threads), ms.
+inline constexpr std::string_view kProcessCpuMsCounter = "process.cpu_ms";
 
 struct ComponentStats {
   TimeNs stamp_ns = 0;                 // mission time

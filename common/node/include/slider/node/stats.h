@@ -40,7 +40,7 @@ class Stats {
   [[nodiscard]] core::ComponentState state() const;
 
   // Builds the diag/stats sample: percentiles over the whole run, CPU since the last call,
-  // RSS from /proc/self/statm.
+  // RSS from /proc/self/statm, and the counter core::kProcessCpuMsCounter (cumulative CPU).
   core::ComponentStats snapshot(std::int64_t stamp_ns);
   // Every stage's samples (ms), for reports and benchmarks.
   [[nodiscard]] std::map<std::string, std::vector<float>> samples() const;

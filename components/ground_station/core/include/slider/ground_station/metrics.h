@@ -125,6 +125,9 @@ struct ProcessMemory {
   std::string component;
   std::uint64_t peak_rss_bytes = 0, last_rss_bytes = 0;
   double peak_cpu_percent = 0.0;
+  // CPU time from the core::kProcessCpuMsCounter counter (restarts folded in), s: over the whole
+  // run, and the part reported by samples stamped inside the mission. NaN = never reported.
+  double cpu_s = kNaN, mission_cpu_s = kNaN;
   std::vector<ValuePoint> series;   // RSS bytes
 };
 
@@ -255,6 +258,7 @@ class MetricsAccumulator {
   std::map<std::pair<std::string, std::string>, StageAcc> stages_;
   std::map<std::pair<std::string, std::string>, MemoryStructure> structures_;
   std::map<std::string, ProcessMemory> processes_;
+  std::map<std::string, std::uint64_t> last_cpu_ms_;   // per component, its last counter value
 
   std::optional<core::GroundTruth> truth_;
   std::optional<core::GroundTruth> truth_baseline_;   // first truth inside the mission

@@ -43,6 +43,7 @@ struct ReportInput {
   SupervisorLog supervisor;
   std::vector<core::TopicTraffic> traffic;   // per subscribed topic; empty = not counted
   double traffic_wall_s = 0.0;         // wall-clock seconds the counts cover
+  double mission_wall_s = kNaN;        // wall-clock seconds from the mission start to its end
 };
 
 struct ReportFiles {
