@@ -12,5 +12,6 @@ sliding_map:
   slide_on_odom: false         # also slide on odom between scans (order-dependent)
   point_store:
     enabled: true
+    global: false              # true: keep points outside the window (EPIC-like global store)
     leaf_m: 0.1                # m, (0, 10]: downsampling voxel
     backend: nanoflann         # nanoflann | brute_force

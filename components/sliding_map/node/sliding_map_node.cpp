@@ -45,6 +45,7 @@ class SlidingMapNode {
     if (s.has("point_store")) {
       auto ps = s.section("point_store");
       ps.get("enabled", c.point_store_enabled);
+      ps.get("global", c.point_store_global);
       ps.get("leaf_m", c.point_store.leaf_m, {1e-3, 10.0}, "m");
       std::string backend = "nanoflann";
       ps.getChoice("backend", backend, {"nanoflann", "brute_force"});

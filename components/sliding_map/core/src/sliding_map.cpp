@@ -97,7 +97,7 @@ SlideStats SlidingMap::slideTo(const Vec3i& center_g) {
         std::fill_n(counters_.begin() + static_cast<std::ptrdiff_t>(addr), len, std::uint8_t{0});
       });
   const map::SlidingIndex& idx = grid_.index();
-  if (config_.point_store_enabled) s.points_removed = store_.removeOutside(idx.bounds());
+  if (config_.point_store_enabled && !config_.point_store_global) s.points_removed = store_.removeOutside(idx.bounds());
   return s;
 }
 

@@ -168,6 +168,23 @@ TEST(SlidingMap, SlidesOnlyPastThresholdAndClearsLeavingCells) {
   EXPECT_FALSE(map.updatePosition(Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0)).slid);
 }
 
+TEST(SlidingMap, GlobalPointStoreKeepsPointsTheWindowLeftWithoutDuplicates) {
+  SlidingMapConfig cfg = smallConfig();
+  cfg.point_store_global = true;
+  SlidingMap map(cfg);
+  const Vec3 o(-20.3, -7.1, -2.0), wall(-25.5, -7.1, -2.0);
+  map.updatePosition(o);
+  map.insertScan(scanOf(o, {wall}));
+  const SlideStats s = map.updatePosition(Vec3(-19.0, -7.1, -2.0));  // the wall leaves the window
+  EXPECT_TRUE(s.slid);
+  EXPECT_EQ(s.points_removed, 0U);
+  EXPECT_EQ(map.grid().occupiedCount(), 0U);   // the grid still slides
+  EXPECT_EQ(map.pointStore().size(), 1U);
+  map.updatePosition(o);                       // back: the wall's cell is new to the grid
+  map.insertScan(scanOf(o, {wall}));
+  EXPECT_EQ(map.pointStore().size(), 1U);      // the same voxel is not stored twice
+}
+
 // Brute-force inflation count of every cell near the occupied ones.
 void expectInflationBruteForce(const map::OccupancyGrid& g) {
   const auto occ = g.occupiedCells();

@@ -37,6 +37,9 @@ struct SlidingMapConfig {
   double max_range_m = 13.0;            // points farther are dropped (m), (0, 200]; the scan's own
                                         // max_range_m applies too when > 0
   bool point_store_enabled = true;      // keep the downsampled local point store
+  // Keep the store's points when the window slides away (EPIC-like global point store: grows
+  // with the flight; the grid still slides). Default false: T_lidar is pruned to the window.
+  bool point_store_global = false;
   PointStoreConfig point_store;         // see point_store.h
   void validate() const;                // throws std::invalid_argument naming the field
   [[nodiscard]] Vec3i windowCells() const;
