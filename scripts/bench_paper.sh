@@ -34,8 +34,11 @@ for w in $worlds; do
       echo "bench_paper: $id"
       # Geometric completeness drives the benchmark (the camera renderer would dominate the
       # CPU budget of a 2-core machine); the AprilTag path is measured by issue 7's tests.
+      # A search ends when every target is found (exploration time = time to the last target),
+      # or at the time limit (completeness below 100 %).
       launch_scripts/run_sim.sh --world "$w" --seed "$s" --variant "$m" --mode lockstep --no-camera \
-        --out "$out" --run-id "$id" --time-limit "$time_limit" >"$out/$id.log" 2>&1 || echo "bench_paper: $id exited $?"
+        --out "$out" --run-id "$id" --time-limit "$time_limit" \
+        --set ground_station.mission.end_on_all_targets_found=true >"$out/$id.log" 2>&1 || echo "bench_paper: $id exited $?"
       runs+=("$out/$id")
     done
   done

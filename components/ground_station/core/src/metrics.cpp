@@ -169,17 +169,38 @@ void MetricsAccumulator::onStats(const core::ComponentStats& st) {
   p.peak_rss_bytes = std::max({p.peak_rss_bytes, st.rss_bytes, st.peak_rss_bytes});
   p.last_rss_bytes = st.rss_bytes;
   if (std::isfinite(st.cpu_percent)) p.peak_cpu_percent = std::max(p.peak_cpu_percent, st.cpu_percent);
+  auto [lit, first] = last_process_.try_emplace(st.component);
+  ProcessId& last = lit->second;
+  const bool restarted = !first && (st.pid != last.pid || st.seq < last.seq);
+  last.pid = st.pid;
+  last.seq = st.seq;
+  if (restarted)   // every counter of the old process is kept, whether or not the new one has it yet
+    for (auto it = counters_.lower_bound({st.component, ""}); it != counters_.end() && it->first.first == st.component; ++it) {
+      it->second.base += it->second.current;
+      it->second.current = 0;
+      ++it->second.s.processes;
+    }
   for (const auto& c : st.counters) {
-    if (c.name != core::kProcessCpuMsCounter) continue;
-    // A counter that went down is a restarted process: its whole count is new CPU time.
-    auto [cit, first] = last_cpu_ms_.try_emplace(st.component, 0);
-    const std::uint64_t delta_ms = c.value >= cit->second ? c.value - cit->second : c.value;
-    cit->second = c.value;
-    if (std::isnan(p.cpu_s)) p.cpu_s = 0.0, p.mission_cpu_s = 0.0;
-    p.cpu_s += static_cast<double>(delta_ms) / 1000.0;
-    // The CPU since the previous sample counts for the mission when this sample is inside it
-    // (the first sample after the start carries up to one stats period from before it).
-    if (!first && inMission(st.stamp_ns)) p.mission_cpu_s += static_cast<double>(delta_ms) / 1000.0;
+    if (c.name.empty()) continue;
+    if (c.name == core::kProcessCpuMsCounter) {
+      // A restarted process's whole count is new CPU time.
+      const std::uint64_t delta_ms = restarted || c.value < last.cpu_ms ? c.value : c.value - last.cpu_ms;
+      last.cpu_ms = c.value;
+      if (std::isnan(p.cpu_s)) p.cpu_s = 0.0, p.mission_cpu_s = 0.0;
+      p.cpu_s += static_cast<double>(delta_ms) / 1000.0;
+      // The CPU since the previous sample counts for the mission when this sample is inside it
+      // (the first sample after the start carries up to one stats period from before it).
+      if (!first && inMission(st.stamp_ns)) p.mission_cpu_s += static_cast<double>(delta_ms) / 1000.0;
+      continue;
+    }
+    auto [cit, cnew] = counters_.try_emplace({st.component, c.name});
+    CounterAcc& a = cit->second;
+    if (cnew) {
+      a.s.component = st.component;
+      a.s.name = c.name;
+    }
+    a.current = c.value;
+    a.s.value = a.base + a.current;
   }
   push(p.series, ValuePoint{t, static_cast<double>(st.rss_bytes)});
 }
@@ -352,6 +373,8 @@ RunMetrics MetricsAccumulator::snapshot(core::TimeNs now_ns) const {
   for (auto& p : r.targets_series) p.t_s -= t0;
   for (auto& s : r.stages)
     for (auto& p : s.series) p.t_s -= t0;
+
+  for (const auto& [key, c] : counters_) r.counters.push_back(c.s);
 
   // Memory.
   for (const auto& [key, s] : structures_) {

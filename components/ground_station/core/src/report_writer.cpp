@@ -382,6 +382,17 @@ std::string ReportWriter::toJson(const ReportInput& in, const std::vector<std::s
   j.field("series_points_dropped", s.series_points_dropped);
   j.endObject();
 
+  j.key("counters").beginArray();
+  for (const auto& c : m.counters) {
+    j.beginObject();
+    j.field("component", c.component);
+    j.field("name", c.name);
+    j.field("value", c.value);
+    j.field("processes", c.processes);
+    j.endObject();
+  }
+  j.endArray();
+
   const ComputeSummary cs = computeSummary(in);
   j.key("compute").beginObject();
   j.field("mission_sim_s", cs.sim_s);
@@ -496,6 +507,13 @@ std::string ReportWriter::toMarkdown(const ReportInput& in, const std::vector<st
   if (m.processes.empty()) o << "| - | - | - | - | - |\n";
   o << "\nCPU = each process's CPU time (every thread) from its diag/stats counter `process.cpu_ms` (restarts "
        "added up); a process that does not publish diag/stats is not in the table.\n";
+
+  o << "\n## Counters\n\nEvery component's diag/stats counters at the end (events such as goals reached, dropped "
+       "inputs, rejected messages); a restarted component's processes are added up (processes > 1).\n\n"
+       "| Component | Counter | Value | Processes |\n|---|---|---|---|\n";
+  for (const auto& c : m.counters)
+    o << "| " << cell(c.component) << " | " << cell(c.name) << " | " << c.value << " | " << c.processes << " |\n";
+  if (m.counters.empty()) o << "| - | - | - | - |\n";
 
   o << "\n## Targets\n\n";
   o << "- Found: AprilTag " << m.found_perception << "/" << m.targets_total << ", geometric model " << m.found_geometric

@@ -96,7 +96,8 @@ TEST(Metrics, ProcessCpuFromTheCounterWithRestartsAddedUp) {
   acc.onMissionStatus(test::missionAt(10.0));   // running since 5 s
   auto sample = [&](double t, std::uint64_t cpu_ms, std::int32_t pid) {
     core::ComponentStats s = test::stats("planner", t, pid);
-    s.counters = {{"planner.goal_new", 3}, {std::string(core::kProcessCpuMsCounter), cpu_ms}};
+    s.counters = {{std::string(core::kProcessCpuMsCounter), cpu_ms}, {"planner.goal_new", 3}};
+    if (t == 7.0) s.counters.push_back({"planner.goal_reached", 2});   // the first process only
     acc.onStats(s);
   };
   sample(2.0, 1500, 100);   // before the start: whole run only
@@ -108,6 +109,13 @@ TEST(Metrics, ProcessCpuFromTheCounterWithRestartsAddedUp) {
   ASSERT_EQ(m.processes.size(), 1u);
   EXPECT_NEAR(m.processes[0].cpu_s, 1.5 + 0.4 + 0.5 + 0.3 + 0.5, 1e-9);
   EXPECT_NEAR(m.processes[0].mission_cpu_s, 0.4 + 0.5 + 0.3 + 0.5, 1e-9);
+  // The other counters: the two processes added up, also one the second process never sent.
+  ASSERT_EQ(m.counters.size(), 2u);
+  EXPECT_EQ(m.counters[0].name, "planner.goal_new");
+  EXPECT_EQ(m.counters[0].value, 6u);
+  EXPECT_EQ(m.counters[0].processes, 2u);
+  EXPECT_EQ(m.counters[1].name, "planner.goal_reached");
+  EXPECT_EQ(m.counters[1].value, 2u);
   // A component that never sends the counter has no CPU figure (NaN, "-" in the report).
   MetricsAccumulator none{MetricsConfig{}};
   none.onStats(core::ComponentStats{.component = "viewpoint"});

@@ -118,6 +118,8 @@ TEST(ReportWriter, WritesJsonMarkdownAndPlots) {
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| frontier | 6.1 | 0.102 | 25.0 | 7.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("## Counters"), std::string::npos);
+  EXPECT_TRUE(j["counters"].is_array());
 
   // Plots: exist, expected size, not blank.
   ASSERT_EQ(f.plots.size(), 3u + 4u);

@@ -131,6 +131,13 @@ struct ProcessMemory {
   std::vector<ValuePoint> series;   // RSS bytes
 };
 
+// A diag/stats counter at the end of the run; a restarted component's processes added up.
+struct CounterSummary {
+  std::string component, name;
+  std::uint64_t value = 0;
+  std::uint32_t processes = 1;   // processes of the component that reported it
+};
+
 struct MemoryColumnSummary {
   std::string label;
   bool env = false;
@@ -194,6 +201,7 @@ struct RunMetrics {
   std::uint64_t env_total_peak_bytes = 0, mem_total_peak_bytes = 0, process_rss_total_peak_bytes = 0;
   std::vector<MemoryStructure> structures;
   std::vector<ProcessMemory> processes;
+  std::vector<CounterSummary> counters;   // by component, then name (core::kProcessCpuMsCounter: see processes)
 
   std::vector<StageSummary> stages;
   std::vector<ValuePoint> coverage_series;    // fraction
@@ -258,7 +266,18 @@ class MetricsAccumulator {
   std::map<std::pair<std::string, std::string>, StageAcc> stages_;
   std::map<std::pair<std::string, std::string>, MemoryStructure> structures_;
   std::map<std::string, ProcessMemory> processes_;
-  std::map<std::string, std::uint64_t> last_cpu_ms_;   // per component, its last counter value
+  // Per component: the last sample's process (a new pid or a seq that went back = restarted).
+  struct ProcessId {
+    std::int32_t pid = 0;
+    std::uint32_t seq = 0;
+    std::uint64_t cpu_ms = 0;
+  };
+  std::map<std::string, ProcessId> last_process_;
+  struct CounterAcc {
+    CounterSummary s;
+    std::uint64_t base = 0, current = 0;   // the previous processes' sum, this process's value
+  };
+  std::map<std::pair<std::string, std::string>, CounterAcc> counters_;
 
   std::optional<core::GroundTruth> truth_;
   std::optional<core::GroundTruth> truth_baseline_;   // first truth inside the mission
