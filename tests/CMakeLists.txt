@@ -9,6 +9,10 @@ slider_add_node(NAME slider_dds_probe SOURCES tools/dds_probe.cpp)
 slider_add_test(NAME dds_transport_test LABEL component SOURCES component/dds_transport_test.cpp
   DEPS slider_test_support TIMEOUT 120)
 
+# slider_sim as the lockstep coordinator: ticks, and no acks of its own.
+slider_add_test(NAME sim_lockstep_test LABEL component SOURCES component/sim_lockstep_test.cpp
+  DEPS slider_test_support TIMEOUT 120)
+
 slider_add_test(NAME mission_quick_test LABEL integration SOURCES integration/mission_quick_test.cpp
   DEPS slider_test_support nlohmann_json::nlohmann_json TIMEOUT 3100)
 

@@ -106,6 +106,9 @@ void Context::publishStats(TimeNs now) {
 }
 
 void Context::publishAck(std::size_t handled) {
+  // The coordinator (the simulator) reads its own seqs directly and nobody waits for its ack;
+  // acking would also make it take its own ack and ack that again, a busy loop between steps.
+  if (coordinator_) return;
   if (!last_tick_ || last_tick_->mode != core::ClockMode::kLockstep) return;
   if (handled == 0 && !ack_dirty_ && acked_step_ == last_tick_->step) return;
   const dds::TopicSeqs seqs = participant_.topicSeqs();

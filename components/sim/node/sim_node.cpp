@@ -168,8 +168,10 @@ class SimNode {
       join_started_ = Clock::now();
       log::info("lockstep: waiting for {} participant(s)", participants_.size());
     }
+    // Tick 0 every 100 ms (spinOnce returns early on our own tick: wait out the period).
     publishTick();
-    ctx_.executor().spinOnce(DDS_MSECS(100));
+    const auto next_tick = Clock::now() + std::chrono::milliseconds(100);
+    while (Clock::now() < next_tick && !ctx_.stopRequested()) ctx_.executor().spinOnce(DDS_MSECS(20));
     if (!coordinator_->allJoined()) {
       if (std::chrono::duration<double>(Clock::now() - join_started_).count() < join_timeout_s_) return;
       log::warn("lockstep: join timeout after {} s, starting without the participants that did not join", join_timeout_s_);
