@@ -10,6 +10,7 @@
 #   JOBS           parallel compile jobs (default 2)
 #   BUILD_TESTS    ON/OFF: also build tests and tools such as slider_dds_probe (default OFF)
 #   BUILD_TARGETS  cmake targets to build (default: all)
+#   GIT_COMMIT     the commit the run reports name (SLIDER_GIT_COMMIT; default unknown: no .git in the context)
 ARG BASE=local/debian:bookworm
 
 FROM ${BASE} AS builder
@@ -49,7 +50,10 @@ COPY --from=builder /out/bin /opt/slider/build/release/bin
 COPY config /opt/slider/config
 COPY launch_scripts /opt/slider/launch_scripts
 COPY docker/cyclonedds /opt/slider/docker/cyclonedds
+# Last, so that a new commit does not invalidate the package layers above.
+ARG GIT_COMMIT=unknown
 ENV PATH=/opt/slider/build/release/bin:$PATH \
+    SLIDER_GIT_COMMIT=${GIT_COMMIT} \
     SLIDER_CONFIG_DIR=/opt/slider/config \
     SLIDER_BIN_DIR=/opt/slider/build/release/bin \
     CYCLONEDDS_URI=file:///opt/slider/config/dds/loopback.xml

@@ -113,6 +113,9 @@ fi
 
 # 4. image ---------------------------------------------------------------------------------
 image=slider-dds:latest build_args=(--build-arg "JOBS=$jobs")
+commit=$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)
+[ -n "$(git -C "$ROOT" status --porcelain 2>/dev/null)" ] && commit="$commit-dirty"
+build_args+=(--build-arg "GIT_COMMIT=$commit")
 if [ $smoke -eq 1 ]; then
   image=slider-dds:smoke
   build_args+=(--build-arg BUILD_TESTS=ON --build-arg BUILD_TARGETS=slider_dds_probe)
@@ -131,7 +134,7 @@ if [ -n "$prebuilt" ]; then
   done | cut -d: -f1 | sort -u | grep -v -- '-dev$' >"$ctx/runtime-packages.txt"
   say "building $image from $prebuilt ($(ls "$ctx/bin" | wc -l) binaries, $(wc -l <"$ctx/runtime-packages.txt") runtime packages)"
   t0=$SECONDS
-  DOCKER_BUILDKIT=0 "$DOCKER" build --network host -f "$ROOT/docker/Dockerfile.prebuilt" -t "$image" "$ctx" \
+  DOCKER_BUILDKIT=0 "$DOCKER" build --network host -f "$ROOT/docker/Dockerfile.prebuilt" -t "$image" --build-arg "GIT_COMMIT=$commit" "$ctx" \
     >"$STATE/build.log" 2>&1 || { say "image build failed (tail of $STATE/build.log):"; tail -30 "$STATE/build.log"; exit 1; }
   say "built $image in $((SECONDS - t0)) s, $("$DOCKER" image inspect -f '{{.Size}}' "$image" | awk '{ printf "%.0f MB", $1 / 1e6 }')"
 elif [ $skip_build -eq 0 ] || ! "$DOCKER" image inspect "$image" >/dev/null 2>&1; then
