@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "slider/ground_station/report_writer.h"
 #include "synthetic_run.h"
@@ -81,6 +82,42 @@ TEST_F(CompareRuns, PrintsOneMarkdownTable) {
   const ProcResult labelled = runCommand(script() + " --label A --label B " + (dir_ / "run-a").string() + " " + (dir_ / "run-b").string());
   ASSERT_EQ(labelled.status, 0) << labelled.out;
   EXPECT_NE(labelled.out.find("| run-b | B | forest |"), std::string::npos) << labelled.out;
+}
+
+// Rewrites fields of a run's report.json: every target found, no collision, an exploration time.
+void makeGood(const fs::path& run, double exploration_s) {
+  const fs::path f = run / "report.json";
+  nlohmann::json j;
+  { std::ifstream in(f); in >> j; }
+  j["table2"]["targets_found_geometric"] = j["table2"]["targets_total"];
+  j["table2"]["exploration_time_s"] = exploration_s;
+  j["safety"]["collisions"] = 0;
+  std::ofstream(f, std::ios::trunc) << j.dump();
+}
+
+TEST_F(CompareRuns, OutcomeChecksEveryTargetNoCollisionAndTheSameOutcome) {
+  // The synthetic run: 3/4 targets, one collision.
+  ProcResult r = runCommand(script() + " --outcome " + (dir_ / "run-a").string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("outcome BAD: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("3/4 targets, 1 collisions, 0 limit violations, exploration 60.0 s"), std::string::npos) << r.out;
+
+  makeGood(dir_ / "run-a", 60.0);
+  makeGood(dir_ / "run-b", 64.0);
+  r = runCommand(script() + " --outcome --same-outcome " + (dir_ / "run-a").string() + " " + (dir_ / "run-b").string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("outcome ok: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("same outcome yes: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("exploration 60.0 vs 64.0 s"), std::string::npos) << r.out;
+
+  makeGood(dir_ / "run-b", 70.0);   // 14 % longer: not the same outcome
+  r = runCommand(script() + " --same-outcome " + (dir_ / "run-a").string() + " " + (dir_ / "run-b").string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("same outcome NO: "), std::string::npos) << r.out;
+
+  r = runCommand(script() + " --same-outcome " + (dir_ / "run-a").string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("needs at least two runs"), std::string::npos) << r.out;
 }
 
 TEST_F(CompareRuns, FailsClearlyOnCorruptOrMissingReport) {
