@@ -35,4 +35,5 @@ planner:
     astar_resolution_m: 0.2     # m, [0.05, 2]: guide path A* cell size
     corridor_max_grow_m: 2.0    # m, [0.1, 20]: box growth beyond its seed per side
     yaw_view_dist_m: 3.0        # m, [0, 100]: turn to the goal yaw within this distance
+    keep_previous_min_s: 0.5    # s, [0, 10]: a failed plan keeps flying the previous trajectory when the robot is on it, this much is left and it is still free (it ends at rest); 0 = every failure brakes
     escape_never_deeper: true   # true: escaping an inflated start never goes deeper into the layer (forest seed 1 with the seen floor and this off: sank from 0.62 to 0.39 m onto the ground at 589 s)

@@ -16,6 +16,7 @@
 // the next replan is the bench's own previous one (the start state follows the recorded
 // odometry when the robot is farther than replan_deviation_m from it).
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -273,7 +274,7 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans) {
   bool have_traj = false;
   std::vector<double> sel_cpu, loc_cpu, sel_wall, loc_wall, vcs, vps_n, graph_nodes, atsp_nodes;
   int replans = 0, with_goal = 0, success = 0, braking = 0, kept = 0, new_goals = 0, exact = 0, colliding = 0, colliding_braking = 0, start_inflated = 0, colliding_start_inflated = 0;
-  std::map<std::string, int> failures;
+  std::map<std::string, int> failures, failure_details;
   while (t <= t_end && static_cast<std::size_t>(replans) < max_replans) {
     const auto fed = feed.feedUntil(t, grid);
     full_recheck = full_recheck || fed.keyframe;
@@ -333,7 +334,20 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans) {
       kept += out.selection.stats.kept_previous;
       new_goals += out.selection.has_goal && !out.selection.stats.kept_previous;
       exact += out.selection.stats.atsp_exact;
-      if (out.local.failure != LocalFailure::kNone) ++failures[toString(out.local.failure)];
+      if (out.local.failure != LocalFailure::kNone) {
+        ++failures[toString(out.local.failure)];
+        std::string d = out.local.detail;   // counts stripped: "(12 pieces, 3 boxes)" -> "(# pieces, # boxes)"
+        std::string key;
+        for (std::size_t i = 0; i < d.size(); ++i) {
+          if (std::isdigit(static_cast<unsigned char>(d[i]))) {
+            while (i + 1 < d.size() && (std::isdigit(static_cast<unsigned char>(d[i + 1])) || d[i + 1] == '.')) ++i;
+            key += '#';
+          } else {
+            key += d[i];
+          }
+        }
+        ++failure_details[key];
+      }
       // The returned trajectory checked on the grid it was planned on (what the node would publish).
       const bool inflated_start = grid.isInflated(in.odometry.pose_w.position);
       start_inflated += inflated_start ? 1 : 0;
@@ -375,6 +389,7 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans) {
   j["returned_colliding_odometry_in_inflated_cell"] = colliding_start_inflated;
   j["replans_odometry_in_inflated_cell"] = start_inflated;
   j["local_failures"] = failures;
+  j["local_failure_details"] = failure_details;
   j["vcs_used_mean"] = mean(vcs);
   j["vcs_used_max"] = maxOf(vcs);
   j["viewpoints_mean"] = mean(vps_n);

@@ -71,6 +71,7 @@ class PlannerNode {
     loc.get("corridor_max_grow_m", cfg_.local.corridor_max_grow_m, {0.1, 20.0}, "m");
     loc.get("yaw_view_dist_m", cfg_.local.yaw_view_dist_m, {0.0, 100.0}, "m");
     loc.get("escape_never_deeper", cfg_.local.escape_never_deeper);
+    loc.get("keep_previous_min_s", cfg_.local.keep_previous_min_s, {0.0, 10.0}, "s");
     cfg_.selector.mode = mode == "greedy" ? SelectionMode::kGreedyNearest : SelectionMode::kTour;
     cfg_.selector.v_max = cfg_.local.v_max;
     cfg_.selector.yaw_rate_max = cfg_.local.yaw_rate_max;

@@ -48,6 +48,7 @@ void LocalPlannerConfig::validate() const {
   if (!in(start_escape_m, 0.0, 5.0)) throw std::invalid_argument("LocalPlannerConfig.start_escape_m must be in [0, 5]");
   if (!in(corridor_slowdown, 1.0, 2.0)) throw std::invalid_argument("LocalPlannerConfig.corridor_slowdown must be in [1, 2]");
   if (!pos(min_plan_dist_m, 1.0)) throw std::invalid_argument("LocalPlannerConfig.min_plan_dist_m must be in (0, 1]");
+  if (!in(keep_previous_min_s, 0.0, 10.0)) throw std::invalid_argument("LocalPlannerConfig.keep_previous_min_s must be in [0, 10]");
 }
 
 LocalPlanner::LocalPlanner(const LocalPlannerConfig& cfg) : cfg_(cfg) { cfg_.validate(); }
@@ -496,7 +497,14 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
     if (!core::allFinite(p)) throw std::invalid_argument("LocalPlanner::plan: reference path holds a non-finite point");
 
   auto fail = [&](LocalFailure f, const std::string& why, LocalPlanResult partial) {
-    LocalPlanResult r = brake(start, previous, map, now_ns);
+    LocalPlanResult r;
+    const double kept_left = keepableLeft(start, previous, map, now_ns);
+    if (kept_left > 0.0) {
+      r.trajectory = *previous;
+      r.stats.detail = "kept the previous trajectory (" + std::to_string(kept_left).substr(0, 4) + " s left)";
+    } else {
+      r = brake(start, previous, map, now_ns);
+    }
     r.success = false;
     r.local_goal_w = partial.local_goal_w;
     r.guide_path_w = std::move(partial.guide_path_w);
@@ -660,6 +668,18 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   res.success = true;
   if (!res.stats.guide_reached_goal) res.stats.detail = "partial guide path (local goal not reachable in the window)";
   return res;
+}
+
+double LocalPlanner::keepableLeft(const PlanStart& start, const Trajectory* previous, const core::OccupancyQuery& map,
+                                  core::TimeNs now_ns) const {
+  if (cfg_.keep_previous_min_s <= 0.0 || previous == nullptr || previous->pieces.empty()) return 0.0;
+  const double t = core::toSec(now_ns - previous->start_time_ns);
+  const double left = previous->duration() - t;
+  if (t < 0.0 || left < cfg_.keep_previous_min_s) return 0.0;
+  // The start state came from the trajectory (the robot follows it), not from odometry.
+  if ((previous->evaluateLocal(t).position - start.position_w).norm() > 1e-6) return 0.0;
+  if (isBlocked(*previous, map, now_ns)) return 0.0;
+  return left;
 }
 
 LocalPlanResult LocalPlanner::brake(const PlanStart& start, const Trajectory* previous, const core::OccupancyQuery& map,

@@ -167,6 +167,61 @@ TEST(LocalPlanner, BrakesWhenThePathIsFullyBlocked) {
   EXPECT_GT(end.position.x(), 0.5);  // it brakes forward, it does not jump back
 }
 
+TEST(LocalPlanner, AFailedPlanKeepsFlyingThePreviousTrajectoryWhileItIsSafe) {
+  TestGrid g = openGrid();
+  LocalPlanner lp;
+  PlanStart s0;
+  s0.position_w = Vec3(0, 0, 1);
+  const auto prev = lp.plan(s0, {Vec3(0, 0, 1), Vec3(4, 0, 1)}, 0.0, g, 0);
+  ASSERT_TRUE(prev.success) << prev.stats.detail;
+  // Now a wall across the whole window at x = 6: the new goal (9, 0) cannot be reached, the
+  // previous trajectory (ending at rest at x = 4) is still free.
+  TestGrid walled = openGrid();
+  walled.addBox(Vec3(6, -15, -2), Vec3(6.3, 15, 6));
+  walled.inflate(0.3);
+  auto startOn = [&](double t) {
+    const auto st = prev.trajectory.evaluateLocal(t);
+    PlanStart s;
+    s.position_w = st.position;
+    s.velocity_w = st.velocity;
+    s.acceleration_w = st.acceleration;
+    s.yaw_rad = st.yaw;
+    s.yaw_rate = st.yaw_rate;
+    return s;
+  };
+  const core::TimeNs now = core::fromSec(0.5);
+  const PlanStart on = startOn(0.5);
+  const auto r = lp.plan(on, {on.position_w, Vec3(9, 0, 1)}, 0.0, walled, now, &prev.trajectory);
+  EXPECT_FALSE(r.success);
+  EXPECT_FALSE(r.braking);
+  EXPECT_EQ(r.stats.failure, LocalFailure::kNoGuidePath);
+  EXPECT_NE(r.stats.detail.find("kept the previous trajectory"), std::string::npos) << r.stats.detail;
+  ASSERT_EQ(r.trajectory.pieces.size(), prev.trajectory.pieces.size());
+  EXPECT_EQ(r.trajectory.start_time_ns, prev.trajectory.start_time_ns);
+  EXPECT_FALSE(denseCheck(r.trajectory, walled).collision);
+
+  // Not kept: the rest of it is blocked now ...
+  TestGrid blocked = openGrid();
+  blocked.addBox(Vec3(6, -15, -2), Vec3(6.3, 15, 6));
+  blocked.addBox(Vec3(3, -1, 0), Vec3(3.3, 1, 2));
+  blocked.inflate(0.3);
+  EXPECT_TRUE(lp.plan(on, {on.position_w, Vec3(9, 0, 1)}, 0.0, blocked, now, &prev.trajectory).braking);
+  // ... the robot is not on it (the start came from odometry) ...
+  PlanStart off = on;
+  off.position_w.y() += 0.3;
+  EXPECT_TRUE(lp.plan(off, {off.position_w, Vec3(9, 0, 1)}, 0.0, walled, now, &prev.trajectory).braking);
+  // ... less than keep_previous_min_s of it is left ...
+  const double near_end = prev.trajectory.duration() - 0.2;
+  const PlanStart late = startOn(near_end);
+  EXPECT_TRUE(lp.plan(late, {late.position_w, Vec3(9, 0, 1)}, 0.0, walled, core::fromSec(near_end), &prev.trajectory).braking);
+  // ... or the fallback is off.
+  LocalPlannerConfig cfg;
+  cfg.keep_previous_min_s = 0.0;
+  EXPECT_TRUE(LocalPlanner(cfg).plan(on, {on.position_w, Vec3(9, 0, 1)}, 0.0, walled, now, &prev.trajectory).braking);
+  cfg.keep_previous_min_s = -1.0;
+  EXPECT_THROW(LocalPlanner{cfg}, std::invalid_argument);
+}
+
 TEST(LocalPlanner, NeverReturnsACollidingTrajectoryEvenWhenBrakingCannotAvoidIt) {
   TestGrid g = openGrid();
   g.addBox(Vec3(1.2, -15, -2), Vec3(1.5, 15, 6));

@@ -44,6 +44,10 @@ struct LocalPlannerConfig {
   // stuck, e.g. in a U-shaped trap without a topological reference); true = fly to the
   // reachable cell closest to the local goal.
   bool allow_partial_guide = false;
+  // A failed plan keeps the trajectory being flown when the robot is on it, at least this much
+  // of it is left and it is still free in the current map (it ends at rest, so it is a safe
+  // plan by itself); the next replan tries again. 0 = off: every failure brakes (s), [0, 10].
+  double keep_previous_min_s = 0.5;
   void validate() const;
 };
 
@@ -102,7 +106,8 @@ class LocalPlanner {
   // Plans from `start` along `reference_w` (polyline from near the robot to the goal; the
   // part beyond horizon_m or outside the window is cut off, the cut point is the local goal).
   // goal_yaw_rad is the yaw wanted at the end when the reference ends inside the horizon.
-  // On failure returns brake(start, previous, ...) with success = false.
+  // On failure returns, with success = false, `previous` unchanged when it can be kept (see
+  // keepableLeft), else brake(start, previous, ...).
   // Throws std::invalid_argument on a non-finite start, reference point or yaw.
   LocalPlanResult plan(const PlanStart& start, const std::vector<Vec3>& reference_w, double goal_yaw_rad,
                        const core::OccupancyQuery& map, core::TimeNs now_ns,
@@ -113,6 +118,11 @@ class LocalPlanner {
   // trajectory that fails the dense map check except the hold (which does not move).
   LocalPlanResult brake(const PlanStart& start, const core::Trajectory* previous, const core::OccupancyQuery& map,
                         core::TimeNs now_ns) const;
+
+  // Seconds of `previous` left when a failed plan may keep flying it (the start state is on it,
+  // at least keep_previous_min_s is left, the rest is free in `map`); 0 when it may not.
+  double keepableLeft(const PlanStart& start, const core::Trajectory* previous, const core::OccupancyQuery& map,
+                      core::TimeNs now_ns) const;
 
   // True when the part of `traj` from now_ns to its end hits the inflated map.
   bool isBlocked(const core::Trajectory& traj, const core::OccupancyQuery& map, core::TimeNs now_ns) const;
