@@ -45,6 +45,33 @@ void SeenFloor::addSensorPose(const Vec3& q) {
   }
 }
 
+void SeenFloor::forgetOutside(const Aabb& box_w) {
+  last_key_ = std::numeric_limits<std::int64_t>::min();
+  last_tile_ = nullptr;
+  if (box_w.empty()) {
+    tiles_.clear();
+    return;
+  }
+  // Columns entirely inside: [cx0, cx1] x [cy0, cy1].
+  const double c = cfg_.column_m;
+  const auto cx0 = static_cast<std::int64_t>(std::ceil(box_w.min.x() / c)), cx1 = column(box_w.max.x()) - 1;
+  const auto cy0 = static_cast<std::int64_t>(std::ceil(box_w.min.y() / c)), cy1 = column(box_w.max.y()) - 1;
+  for (auto it = tiles_.begin(); it != tiles_.end();) {
+    const std::int64_t tx = it->first >> 32, ty = static_cast<std::int32_t>(it->first & 0xffffffffLL);
+    const std::int64_t bx = tx * kTile, by = ty * kTile;
+    if (bx + kTile - 1 < cx0 || bx > cx1 || by + kTile - 1 < cy0 || by > cy1) {
+      it = tiles_.erase(it);
+      continue;
+    }
+    if (bx < cx0 || bx + kTile - 1 > cx1 || by < cy0 || by + kTile - 1 > cy1)
+      for (int j = 0; j < kTile; ++j)
+        for (int i = 0; i < kTile; ++i)
+          if (bx + i < cx0 || bx + i > cx1 || by + j < cy0 || by + j > cy1)
+            it->second[static_cast<std::size_t>(j * kTile + i)] = std::numeric_limits<float>::infinity();
+    ++it;
+  }
+}
+
 float SeenFloor::floorAt(double x, double y) const {
   const std::int64_t cx = column(x), cy = column(y);
   const std::int64_t tx = tileOf(cx), ty = tileOf(cy);

@@ -131,6 +131,8 @@ class PlannerNode {
       ctx_.stats().add(std::string("map.") + map::toString(r.status));
       return;
     }
+    // What left the map's window is unknown again: so is its floor.
+    if (seen_floor_) seen_floor_->forgetOutside(replica_.windowBounds());
     if (have_traj_ && planner_->isBlocked(current_, map_, ctx_.now())) {
       ctx_.stats().add("planner.blocked_replans");
       replan(ctx_.now());

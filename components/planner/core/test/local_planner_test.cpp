@@ -400,6 +400,32 @@ TEST(SeenFloor, ConeFloorPerColumnMatchesTheDefinition) {
   EXPECT_GT(f.bytes(), f.tiles() * 1024);
 }
 
+TEST(SeenFloor, ForgetsTheColumnsTheMapWindowLeft) {
+  core::SeenFloorConfig cfg;
+  cfg.enabled = true;
+  core::SeenFloor f(cfg);
+  f.addSensorPose(Vec3(0.2, -0.3, 2.0));
+  f.addSensorPose(Vec3(-20.0, 5.0, 2.0));   // a pose far away, swept long ago
+  const std::size_t tiles_before = f.tiles();
+  const float inside = f.floorAt(3.1, 2.2), edge = f.floorAt(-4.9, 0.0);
+  ASSERT_TRUE(std::isfinite(inside));
+  ASSERT_TRUE(std::isfinite(edge));
+  ASSERT_TRUE(std::isfinite(f.floorAt(-20.0, 5.0)));
+  core::Aabb window;
+  window.extend(Vec3(-5.05, -10.0, -2.0));   // x from -5.05: the column [-5.5, -5.0) is only partly inside
+  window.extend(Vec3(10.0, 10.0, 6.0));
+  f.forgetOutside(window);
+  EXPECT_EQ(f.floorAt(3.1, 2.2), inside);                        // inside: unchanged
+  EXPECT_EQ(f.floorAt(-4.9, 0.0), edge);                         // column [-5.0, -4.5): inside
+  EXPECT_TRUE(std::isinf(f.floorAt(-5.2, 0.0)));                 // column [-5.5, -5.0): partly outside
+  EXPECT_TRUE(std::isinf(f.floorAt(10.2, 0.0)));                 // outside
+  EXPECT_TRUE(std::isinf(f.floorAt(-20.0, 5.0)));                // the far area is forgotten ...
+  EXPECT_LT(f.tiles(), tiles_before);                            // ... and its tiles freed
+  EXPECT_FALSE(f.allows(Vec3(-20.0, 5.0, 0.5)));
+  f.forgetOutside(core::Aabb{});                                 // an empty window forgets everything
+  EXPECT_EQ(f.tiles(), 0u);
+}
+
 TEST(SeenFloor, RejectsBadConfigAndNonFinitePoses) {
   core::SeenFloorConfig c;
   c.column_m = 0.0;

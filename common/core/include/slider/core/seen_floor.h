@@ -14,9 +14,12 @@
 // Conservative per column: the distance used is the column's nearest point to q (highest
 // cone point in the column) and a column counts only when all of it lies within range_m.
 // Occlusion is not modelled (a column behind a trunk counts as swept): the guard bounds the
-// FoV's geometry, not what the rays actually reached. Grows with the flown area (tiles of
-// 16 x 16 columns in a hash), nothing is forgotten, so a floor only ever goes down: a
-// trajectory that passed once keeps passing.
+// FoV's geometry, not what the rays actually reached. Tiles of 16 x 16 columns in a hash.
+// The floor must only claim what the map still knows: the sliding map forgets the cells that
+// leave its window, so forgetOutside(window) forgets those columns too (else a robot back in
+// an area swept minutes ago would descend into space whose obstacles the map no longer holds:
+// forest seed 1, a collision at z 1.26 m in a 23 deg descent, session 5). Inside the window a
+// floor only goes down.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -44,6 +47,8 @@ class SeenFloor {
   explicit SeenFloor(const SeenFloorConfig& cfg);
   // Sweeps the cone of a sensor at sensor_w. Throws std::invalid_argument when not finite.
   void addSensorPose(const Vec3& sensor_w);
+  // Forgets every column not entirely inside the xy extent of box_w (e.g. the map window).
+  void forgetOutside(const Aabb& box_w);
   // Lowest swept height in the column holding (x, y); +infinity if never swept.
   [[nodiscard]] float floorAt(double x, double y) const;
   // True when a robot centre at p_w is no more than tolerance_m below its column's floor.
