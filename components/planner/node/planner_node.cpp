@@ -50,6 +50,7 @@ class PlannerNode {
     sf.get("min_elevation_deg", sf_cfg.min_elevation_deg, {-89.0, 0.0}, "deg");
     sf.get("tolerance_m", sf_cfg.tolerance_m, {0.0, 10.0}, "m");
     sf.get("sweep_period_s", sweep_period_s_, {0.0, 10.0}, "s");
+    sf.get("forget_outside_window", forget_outside_window_);
     if (sf_cfg.enabled) seen_floor_.emplace(sf_cfg);
     map_ = core::FlightEnvelopeQuery(replica_, band_min_z_, band_max_z_, seen_floor_ ? &*seen_floor_ : nullptr);
     c.get("home_file", home_file_);
@@ -131,8 +132,9 @@ class PlannerNode {
       ctx_.stats().add(std::string("map.") + map::toString(r.status));
       return;
     }
-    // What left the map's window is unknown again: so is its floor.
-    if (seen_floor_) seen_floor_->forgetOutside(replica_.windowBounds());
+    // What left the map's window is unknown again: so is its floor (off by default, see
+    // config/planner.yaml).
+    if (seen_floor_ && forget_outside_window_) seen_floor_->forgetOutside(replica_.windowBounds());
     if (have_traj_ && planner_->isBlocked(current_, map_, ctx_.now())) {
       ctx_.stats().add("planner.blocked_replans");
       replan(ctx_.now());
@@ -267,6 +269,7 @@ class PlannerNode {
   double band_min_z_ = -1e4, band_max_z_ = 1e4;
   std::optional<core::SeenFloor> seen_floor_;
   double sweep_period_s_ = 0.1;
+  bool forget_outside_window_ = false;
   node::TimeNs last_sweep_ns_ = 0;
   bool have_sweep_ = false;
   std::uint32_t last_map_seq_ = 0;  // last map/update seq (a restarted sliding_map starts again at 1)
