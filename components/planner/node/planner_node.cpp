@@ -212,11 +212,7 @@ class PlannerNode {
         s.position_w = odom_.pose_w.position;
         s.velocity_w = odom_.velocity_w;
         s.yaw_rad = odom_.pose_w.yaw();
-        if (have_traj_ && now >= current_.start_time_ns) {
-          const auto st = current_.evaluate(now);
-          s.position_w = st.position; s.velocity_w = st.velocity; s.acceleration_w = st.acceleration;
-          s.yaw_rad = st.yaw; s.yaw_rate = st.yaw_rate;
-        }
+        if (have_traj_ && now >= current_.start_time_ns) s = PlanStart::from(current_.evaluate(now));
         auto br = planner_->localPlanner().brake(s, in.current, map_, now);
         out.trajectory = std::move(br.trajectory);
         out.status.state = core::PlannerState::kPaused;

@@ -64,13 +64,8 @@ PlanStart Planner::startState(const PlannerInput& in) const {
     const double t = core::toSec(in.now_ns - in.current->start_time_ns);
     if (t >= 0.0 && t <= in.current->duration()) {
       const auto st = in.current->evaluate(in.now_ns);
-      if ((st.position - s.position_w).norm() < cfg_.replan_deviation_m && core::allFinite(st.position)) {
-        s.position_w = st.position;
-        s.velocity_w = st.velocity;
-        s.acceleration_w = st.acceleration;
-        s.yaw_rad = st.yaw;
-        s.yaw_rate = st.yaw_rate;
-      }
+      if ((st.position - s.position_w).norm() < cfg_.replan_deviation_m && core::allFinite(st.position))
+        s = PlanStart::from(st);
     }
   }
   return s;

@@ -179,16 +179,7 @@ TEST(LocalPlanner, AFailedPlanKeepsFlyingThePreviousTrajectoryWhileItIsSafe) {
   TestGrid walled = openGrid();
   walled.addBox(Vec3(6, -15, -2), Vec3(6.3, 15, 6));
   walled.inflate(0.3);
-  auto startOn = [&](double t) {
-    const auto st = prev.trajectory.evaluateLocal(t);
-    PlanStart s;
-    s.position_w = st.position;
-    s.velocity_w = st.velocity;
-    s.acceleration_w = st.acceleration;
-    s.yaw_rad = st.yaw;
-    s.yaw_rate = st.yaw_rate;
-    return s;
-  };
+  auto startOn = [&](double t) { return PlanStart::from(prev.trajectory.evaluateLocal(t)); };
   const core::TimeNs now = core::fromSec(0.5);
   const PlanStart on = startOn(0.5);
   const auto r = lp.plan(on, {on.position_w, Vec3(9, 0, 1)}, 0.0, walled, now, &prev.trajectory);

@@ -58,6 +58,10 @@ struct PlanStart {
   Vec3 acceleration_w = Vec3::Zero();
   double yaw_rad = 0.0;
   double yaw_rate = 0.0;
+  // The state of a trajectory being flown, as a start.
+  static PlanStart from(const core::TrajectoryState& st) {
+    return {st.position, st.velocity, st.acceleration, st.yaw, st.yaw_rate};
+  }
 };
 
 enum class LocalFailure : std::uint8_t {
