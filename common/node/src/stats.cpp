@@ -1,10 +1,10 @@
-#include <cmath>
 #include "slider/node/stats.h"
 
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 
