@@ -11,12 +11,19 @@ void SeenFloorConfig::validate() const {
   if (!(column_m > 0.05 && column_m <= 5.0)) bad("column_m must be in (0.05, 5] m");
   if (!(range_m > 0.0 && range_m <= 100.0)) bad("range_m must be in (0, 100] m");
   if (!(min_elevation_deg >= -89.0 && min_elevation_deg <= 0.0)) bad("min_elevation_deg must be in [-89, 0] deg");
-  if (!(tolerance_m >= 0.0 && tolerance_m <= 10.0)) bad("tolerance_m must be in [0, 10] m");
+  if (!(clearance_m >= -10.0 && clearance_m <= 10.0)) bad("clearance_m must be in [-10, 10] m");
 }
 
 SeenFloor::SeenFloor(const SeenFloorConfig& cfg) : cfg_(cfg) {
   cfg_.validate();
   slope_ = std::tan(-cfg_.min_elevation_deg * M_PI / 180.0);
+}
+
+float& SeenFloor::slot(std::int64_t cx, std::int64_t cy) {
+  const std::int64_t tx = tileOf(cx), ty = tileOf(cy);
+  auto [it, inserted] = tiles_.try_emplace(tileKey(tx, ty));
+  if (inserted) it->second.fill(std::numeric_limits<float>::infinity());
+  return it->second[static_cast<std::size_t>((cy - ty * kTile) * kTile + (cx - tx * kTile))];
 }
 
 void SeenFloor::addSensorPose(const Vec3& q) {
@@ -36,12 +43,18 @@ void SeenFloor::addSensorPose(const Vec3& q) {
       if (far_x * far_x + far_y * far_y > r * r) continue;  // part of the column out of range
       const double near_x = std::clamp(q.x(), lo_x, hi_x) - q.x();
       const auto z = static_cast<float>(q.z() - slope_ * std::sqrt(near_x * near_x + near_y * near_y));
-      const std::int64_t tx = tileOf(cx), ty = tileOf(cy);
-      auto [it, inserted] = tiles_.try_emplace(tileKey(tx, ty));
-      if (inserted) it->second.fill(std::numeric_limits<float>::infinity());
-      float& f = it->second[static_cast<std::size_t>((cy - ty * kTile) * kTile + (cx - tx * kTile))];
+      float& f = slot(cx, cy);
       f = std::min(f, z);
     }
+  }
+  // The robot body was at q, so its own column is free down to q.z - clearance_m: hovering,
+  // turning on the spot and the start pose are allowed (a descent there is not).
+  if (cfg_.clearance_m > 0.0) {
+    float& f = slot(column(q.x()), column(q.y()));
+    const double own = q.z() - cfg_.clearance_m;
+    auto own_f = static_cast<float>(own);
+    if (static_cast<double>(own_f) > own) own_f = std::nextafter(own_f, -std::numeric_limits<float>::infinity());
+    f = std::min(f, own_f);  // rounded down: allows(q) holds exactly
   }
 }
 

@@ -48,7 +48,7 @@ class PlannerNode {
     sf.get("column_m", sf_cfg.column_m, {0.05, 5.0}, "m");
     sf.get("range_m", sf_cfg.range_m, {0.1, 100.0}, "m");
     sf.get("min_elevation_deg", sf_cfg.min_elevation_deg, {-89.0, 0.0}, "deg");
-    sf.get("tolerance_m", sf_cfg.tolerance_m, {0.0, 10.0}, "m");
+    sf.get("clearance_m", sf_cfg.clearance_m, {-10.0, 10.0}, "m");
     sf.get("sweep_period_s", sweep_period_s_, {0.0, 10.0}, "s");
     sf.get("forget_outside_window", forget_outside_window_);
     if (sf_cfg.enabled) seen_floor_.emplace(sf_cfg);

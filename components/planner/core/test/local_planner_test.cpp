@@ -350,6 +350,9 @@ float referenceFloor(const std::vector<Vec3>& poses, const core::SeenFloorConfig
     const double nx = std::clamp(q.x(), lx, lx + c.column_m) - q.x();
     const double ny = std::clamp(q.y(), ly, ly + c.column_m) - q.y();
     best = std::min(best, static_cast<float>(q.z() - t * std::hypot(nx, ny)));
+    // The body's own column: free down to q.z - clearance_m.
+    if (c.clearance_m > 0.0 && std::floor(q.x() / c.column_m) * c.column_m == lx && std::floor(q.y() / c.column_m) * c.column_m == ly)
+      best = std::min(best, static_cast<float>(q.z() - c.clearance_m));
   }
   return best;
 }
@@ -362,11 +365,14 @@ TEST(SeenFloor, ConeFloorPerColumnMatchesTheDefinition) {
   const double t = std::tan(7.0 * M_PI / 180.0);
   EXPECT_TRUE(std::isinf(f.floorAt(0.1, 0.1)));  // nothing swept yet
   f.addSensorPose(Vec3(0.2, 0.2, 2.5));
-  EXPECT_FLOAT_EQ(f.floorAt(0.1, 0.3), 2.5f);                                  // the sensor's own column
+  EXPECT_FLOAT_EQ(f.floorAt(0.1, 0.3), 2.2f);                                  // own column: the body was there, radius 0.3
+  EXPECT_NEAR(f.floorAt(0.6, 0.3), 2.5 - t * 0.3, 1e-5);                       // the next column: the cone, 0.3 m away
   EXPECT_NEAR(f.floorAt(10.25, 0.25), 2.5 - t * 9.8, 1e-5);                    // nearest point (10, 0.2)
   EXPECT_TRUE(std::isinf(f.floorAt(13.1, 0.25)));                              // partly beyond range
-  EXPECT_TRUE(f.allows(Vec3(0.2, 0.2, 2.31)));                                 // within tolerance 0.2
-  EXPECT_FALSE(f.allows(Vec3(0.2, 0.2, 2.29)));
+  EXPECT_TRUE(f.allows(Vec3(0.2, 0.2, 2.5)));                                  // hovering where the body is
+  EXPECT_FALSE(f.allows(Vec3(0.2, 0.2, 2.49)));                                // no descent on the spot
+  EXPECT_TRUE(f.allows(Vec3(10.25, 0.25, 2.5 - t * 9.8 + 0.31)));              // clearance 0.3 above the floor
+  EXPECT_FALSE(f.allows(Vec3(10.25, 0.25, 2.5 - t * 9.8 + 0.29)));
   EXPECT_FALSE(f.allows(Vec3(40, 0, 100)));                                    // never swept: nowhere allowed
   // Random poses across tile borders and negative coordinates against the reference.
   std::mt19937 rng(5);
@@ -441,13 +447,17 @@ TEST(FlightEnvelopeQuery, SpaceBelowTheSeenFloorIsInflatedButVisible) {
   const core::FlightEnvelopeQuery env(g, -1e4, 1e4, &f);
   EXPECT_FALSE(env.isInflated(Vec3(0, 0, 2.5)));
   EXPECT_TRUE(env.isInflated(Vec3(1, 0, 1.5)));    // 1 m under the robot: never in the FoV
-  EXPECT_FALSE(env.isInflated(Vec3(10, 0, 1.5)));  // 10 m away the cone reaches 1.27 m
+  EXPECT_FALSE(env.isInflated(Vec3(10, 0, 1.6)));  // 10 m away the cone reaches 1.27 m: 1.6 is 0.33 above
+  EXPECT_TRUE(env.isInflated(Vec3(10, 0, 1.5)));   // 0.23 above: the body's bottom in unswept space
   EXPECT_FALSE(env.isOccupied(Vec3(1, 0, 1.5)));
   EXPECT_TRUE(env.lineFree(Vec3(0, 0, 2.5), Vec3(1, 0, 1.5), false));
   EXPECT_FALSE(env.lineFree(Vec3(0, 0, 2.5), Vec3(1, 0, 1.5), true));
   // A segment whose ends are both allowed but which dips under the floor in between.
   EXPECT_FALSE(env.lineFree(Vec3(10, 0, 1.5), Vec3(-10, 0, 1.5), true));
-  EXPECT_TRUE(env.lineFree(Vec3(10, 0, 2.5), Vec3(-10, 0, 2.5), true));
+  // Level through the pose's neighbourhood: only 0.3 m above (the columns beside the pose
+  // were seen from 0.5 m away, their floor is just under 2.5 m).
+  EXPECT_FALSE(env.lineFree(Vec3(10, 0, 2.5), Vec3(-10, 0, 2.5), true));
+  EXPECT_TRUE(env.lineFree(Vec3(10, 0, 2.8), Vec3(-10, 0, 2.8), true));
 }
 
 TEST(LocalPlanner, DescendsOnlyIntoSpaceTheFovHasSwept) {
@@ -467,15 +477,15 @@ TEST(LocalPlanner, DescendsOnlyIntoSpaceTheFovHasSwept) {
   EXPECT_FALSE(denseCheck(r.trajectory, env).collision);
   for (double t = 0; t <= r.trajectory.duration(); t += 0.01) {
     const Vec3 p = r.trajectory.evaluateLocal(t).position;
-    EXPECT_GE(p.z() + 0.2, static_cast<double>(f.floorAt(p.x(), p.y())) - 1e-6) << "t " << t;
+    EXPECT_GE(p.z() - 0.3, static_cast<double>(f.floorAt(p.x(), p.y())) - 1e-6) << "t " << t;
   }
   EXPECT_GT(r.trajectory.evaluateLocal(r.trajectory.duration()).position.z(), 1.9);
   // Without the seen floor the same plan descends to the goal (what the envelope changes).
   const auto blind = lp.plan(s, ref, 0.0, g, 0);
   ASSERT_TRUE(blind.success);
   EXPECT_NEAR(blind.trajectory.evaluateLocal(blind.trajectory.duration()).position.z(), 1.0, 1e-3);
-  f.addSensorPose(Vec3(15, 0, 2.5));  // 12 m beyond the goal: its cone reaches 1.0 m there
-  ASSERT_LE(f.floorAt(3, 0), 1.2f);
+  f.addSensorPose(Vec3(15, 0, 2.0));  // 12 m beyond the goal: its cone reaches 0.59 m there
+  ASSERT_LE(f.floorAt(3, 0), 0.7f);
   const auto ok = lp.plan(s, ref, 0.0, env, 0);
   ASSERT_TRUE(ok.success) << ok.stats.detail;
   EXPECT_NEAR(ok.trajectory.evaluateLocal(ok.trajectory.duration()).position.z(), 1.0, 1e-3);

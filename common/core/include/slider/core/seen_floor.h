@@ -7,9 +7,9 @@
 // from 20 m away. Descending into it is how the stack hit parked car roofs, a bush top and
 // a branch (session-3 runs). SeenFloor keeps, for each column of column_m x column_m, the
 // lowest point of the sensor's downward cone, min over sensor poses q with the column inside
-// range_m of q, of q.z - tan(-min_elevation) * (horizontal distance). A robot centre more than
-// tolerance_m below its column's floor is in space never swept by the FoV
-// (FlightEnvelopeQuery treats it as obstacle).
+// range_m of q, of q.z - tan(-min_elevation) * (horizontal distance). A robot centre less than
+// clearance_m above its column's floor (the robot radius: the body's bottom stays in swept
+// space) is in space never swept by the FoV (FlightEnvelopeQuery treats it as obstacle).
 //
 // Conservative per column: the distance used is the column's nearest point to q (highest
 // cone point in the column) and a column counts only when all of it lies within range_m.
@@ -36,7 +36,7 @@ struct SeenFloorConfig {
   double column_m = 0.5;           // (0.05, 5]: column edge
   double range_m = 13.0;           // (0, 100]: sensor range
   double min_elevation_deg = -7.0; // [-89, 0]: lowest beam of the sensor
-  double tolerance_m = 0.2;        // [0, 10]: how far below the floor the robot centre may go
+  double clearance_m = 0.3;        // [-10, 10]: how far above the floor the robot centre must stay (< 0: below)
   void validate() const;           // throws std::invalid_argument naming the field
 };
 
@@ -51,9 +51,9 @@ class SeenFloor {
   void forgetOutside(const Aabb& box_w);
   // Lowest swept height in the column holding (x, y); +infinity if never swept.
   [[nodiscard]] float floorAt(double x, double y) const;
-  // True when a robot centre at p_w is no more than tolerance_m below its column's floor.
+  // True when a robot centre at p_w is at least clearance_m above its column's floor.
   [[nodiscard]] bool allows(const Vec3& p_w) const {
-    return p_w.z() + cfg_.tolerance_m >= static_cast<double>(floorAt(p_w.x(), p_w.y()));
+    return p_w.z() - cfg_.clearance_m >= static_cast<double>(floorAt(p_w.x(), p_w.y()));
   }
   [[nodiscard]] const SeenFloorConfig& config() const { return cfg_; }
   [[nodiscard]] std::size_t tiles() const { return tiles_.size(); }
@@ -66,6 +66,8 @@ class SeenFloor {
   }
   // Floor division: the tile holding column c (negative columns included).
   [[nodiscard]] static std::int64_t tileOf(std::int64_t c) { return c >= 0 ? c / kTile : -((-c + kTile - 1) / kTile); }
+  // The floor of column (cx, cy), its tile created (all +infinity) when new.
+  float& slot(std::int64_t cx, std::int64_t cy);
   [[nodiscard]] std::int64_t column(double v) const { return static_cast<std::int64_t>(std::floor(v / cfg_.column_m)); }
 
   SeenFloorConfig cfg_;
