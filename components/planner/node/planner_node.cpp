@@ -62,6 +62,7 @@ class PlannerNode {
     sel.get("w_yaw", cfg_.selector.w_yaw, {0.0, 10.0});
     sel.get("w_direction", cfg_.selector.w_direction, {0.0, 10.0}, "s/rad");
     sel.get("hysteresis_ratio", cfg_.selector.hysteresis_ratio, {0.01, 1.0});
+    sel.get("follow_previous_tour", cfg_.selector.follow_previous_tour);
     sel.get("goal_reached_dist_m", cfg_.selector.goal_reached_dist_m, {0.01, 10.0}, "m");
     sel.get("goal_reached_yaw_rad", cfg_.selector.goal_reached_yaw_rad, {0.01, 3.14159}, "rad");
     sel.get("graph_attach_radius_m", paths_cfg_.attach_radius_m, {0.1, 1000.0}, "m");

@@ -27,6 +27,7 @@ TargetSelector::TargetSelector(const TargetSelectorConfig& cfg) : cfg_(cfg) { cf
 void TargetSelector::reset() {
   goal_.reset();
   visited_.clear();
+  previous_tour_.clear();
 }
 
 void TargetSelector::abandonGoal() {
@@ -171,13 +172,26 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
   res.stats.new_cost_s = tour.cost;
   int first = tour.order.size() > 1 ? tour.order[1] : 1;  // index into pts (1..nv)
 
-  // Hysteresis: the tour that starts with the current goal's VC.
+  // Hysteresis: the tour that starts with the current goal's VC or, without a goal (reached,
+  // gone, abandoned), with the first VC of the previous tour still present: new frontiers
+  // reshuffle a heuristic tour over hundreds of VCs, and following the new tour's first VC
+  // each time makes the robot zig-zag between far-apart VCs.
   int keep_vc = -1;
   if (goal_) {
     auto g = std::find_if(cand.begin(), cand.end(), [&](const Node& n) { return n.frontier_id == goal_->frontier_id; });
     if (g != cand.end())
       for (Eigen::Index j = 1; j <= nv; ++j)
         if (vc_order[static_cast<std::size_t>(j - 1)] == g->vc_index) keep_vc = static_cast<int>(j);
+  } else if (cfg_.follow_previous_tour) {
+    std::unordered_map<std::uint32_t, int> index_of_id;  // VC id -> index into pts (1..nv)
+    for (Eigen::Index j = 1; j <= nv; ++j) index_of_id.emplace(vcs.clusters[vc_order[static_cast<std::size_t>(j - 1)]].id, static_cast<int>(j));
+    for (const std::uint32_t id : previous_tour_) {
+      const auto it = index_of_id.find(id);
+      if (it == index_of_id.end()) continue;
+      keep_vc = it->second;
+      res.stats.followed_tour = true;
+      break;
+    }
   }
   std::vector<int> final_order = tour.order;
   bool keep = false;
@@ -215,10 +229,12 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
       }
     }
   }
+  if (!keep) res.stats.followed_tour = false;
   for (std::size_t k = 1; k < final_order.size(); ++k)
     res.tour.push_back(vcs.clusters[vc_order[static_cast<std::size_t>(final_order[k] - 1)]].id);
+  previous_tour_ = res.tour;
 
-  if (keep) {
+  if (keep && goal_) {
     if (final_order.size() > 2) {
       res.has_next = true;
       res.next_w = pts[static_cast<std::size_t>(final_order[2])];
@@ -232,19 +248,20 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
 
   // Order of the viewpoints inside the first VC: small open ATSP from the robot, ending at the
   // next VC's representative when there is one.
+  first = final_order[1];
   const std::size_t first_vc = vc_order[static_cast<std::size_t>(first - 1)];
   std::vector<std::size_t> members;
   for (std::size_t k = 0; k < cand.size(); ++k)
     if (cand[k].vc_index == first_vc) members.push_back(k);
-  const bool has_next = tour.order.size() > 2;
+  const bool has_next = final_order.size() > 2;
   std::vector<Vec3> mp;
   for (auto k : members) mp.push_back(cand[k].p);
   const std::vector<double> lr = paths.lengthsFrom(robot_w, mp);
   const auto mm = static_cast<Eigen::Index>(members.size());
   const Eigen::Index nn = mm + 1 + (has_next ? 1 : 0);
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(nn, nn);
-  const Vec3 next_p = has_next ? pts[static_cast<std::size_t>(tour.order[2])] : Vec3::Zero();
-  const double next_yaw = has_next ? yaws[static_cast<std::size_t>(tour.order[2])] : 0.0;
+  const Vec3 next_p = has_next ? pts[static_cast<std::size_t>(final_order[2])] : Vec3::Zero();
+  const double next_yaw = has_next ? yaws[static_cast<std::size_t>(final_order[2])] : 0.0;
   const double big = 1e6;
   for (Eigen::Index a = 0; a < nn; ++a)
     for (Eigen::Index b = 1; b < nn; ++b) {
@@ -272,7 +289,7 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
   }
   res.has_goal = true;
   res.goal = *goal_;
-  res.detail = "tour: new goal";
+  res.detail = res.stats.followed_tour ? "tour: next VC of the previous tour" : "tour: new goal";
   return res;
 }
 

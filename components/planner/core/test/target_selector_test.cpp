@@ -149,6 +149,40 @@ TEST(TargetSelector, KeepsGoalUntilReachedOrGone) {
   EXPECT_EQ(r.goal.frontier_id, 30u);
 }
 
+TEST(TargetSelector, FollowsThePreviousTourWhenTheGoalIsGone) {
+  // Robot at 0; VCs A (4, 0), B (7, -6), C (12, 2): the tour is A, B, C and the goal A.
+  // A's cluster disappears (seen on the way) when the robot is at A, and a new one, D
+  // (-4, -10), appears: the best new tour is C, B, D (29.4 m), the best one that keeps the
+  // previous tour's next VC is B, C, D (36.1 m, within 1 / hysteresis_ratio): B is kept.
+  core::ViewpointClusterSet set;
+  set.clusters.push_back(vc(1, {{Vec3(4, 0, 1), 0.0}}, 10));
+  set.clusters.push_back(vc(2, {{Vec3(7, -6, 1), 0.0}}, 20));
+  set.clusters.push_back(vc(3, {{Vec3(12, 2, 1), 0.0}}, 30));
+  auto run = [&](bool follow) {
+    TargetSelectorConfig cfg;
+    cfg.follow_previous_tour = follow;
+    TargetSelector sel(cfg);
+    auto r = sel.select(Vec3(0, 0, 1), Vec3::Zero(), 0.0, set, EuclidPaths{});
+    EXPECT_EQ(r.goal.frontier_id, 10u);
+    EXPECT_EQ(r.tour, (std::vector<std::uint32_t>{1, 2, 3}));
+    core::ViewpointClusterSet next;
+    next.clusters.push_back(set.clusters[1]);
+    next.clusters.push_back(set.clusters[2]);
+    next.clusters.push_back(vc(4, {{Vec3(-4, -10, 1), 0.0}}, 40));
+    r = sel.select(Vec3(4, 0, 1), Vec3::Zero(), 0.0, next, EuclidPaths{});
+    EXPECT_TRUE(r.stats.previous_gone);
+    return r;
+  };
+  const auto followed = run(true);
+  EXPECT_EQ(followed.goal.frontier_id, 20u);
+  EXPECT_TRUE(followed.stats.followed_tour);
+  EXPECT_EQ(followed.detail, "tour: next VC of the previous tour");
+  // Without it the new tour's first VC wins (shows the test can fail).
+  const auto fresh = run(false);
+  EXPECT_EQ(fresh.goal.frontier_id, 30u);
+  EXPECT_FALSE(fresh.stats.followed_tour);
+}
+
 TEST(TargetSelector, DirectionPenaltyPrefersStraightAhead) {
   core::ViewpointClusterSet set;
   set.clusters.push_back(vc(1, {{Vec3(-5, 0, 1), 0.0}}, 10));

@@ -30,6 +30,7 @@ struct TargetSelectorConfig {
   double min_speed_for_direction = 0.3;// m/s, [0, 10]: below it no direction penalty
   double no_path_factor = 3.0;         // no graph path: Euclidean distance times this, [1, 100]
   double hysteresis_ratio = 0.8;       // switch goal only if new cost < ratio * keep cost, (0, 1]
+  bool follow_previous_tour = true;    // tour mode, no current goal: the same hysteresis for the previous tour's first VC still present
   double goal_reached_dist_m = 0.6;    // m, (0, 10]
   double goal_reached_yaw_rad = M_PI;  // rad, (0, pi]
   AtspConfig atsp;                     // solver for the VC tour and the in-VC order
@@ -49,6 +50,7 @@ struct SelectionStats {
   int atsp_nodes = 0;
   bool atsp_exact = false;
   bool kept_previous = false;          // current goal kept (hysteresis)
+  bool followed_tour = false;          // no goal: the previous tour's next VC kept (hysteresis)
   bool previous_reached = false;
   bool previous_gone = false;
   double new_cost_s = 0.0;             // cost of the best new tour
@@ -92,6 +94,7 @@ class TargetSelector {
   TargetSelectorConfig cfg_;
   std::optional<Goal> goal_;
   std::unordered_set<std::uint32_t> visited_;   // frontier ids whose viewpoint was reached
+  std::vector<std::uint32_t> previous_tour_;    // VC ids of the last tour, in order
 };
 
 }  // namespace slider::planner
