@@ -17,6 +17,8 @@ planner:
     min_elevation_deg: -7.0     # deg, [-89, 0]: the LiDAR's lowest beam (sim.lidar.fov_min_deg)
     clearance_m: 0.3            # m, [-10, 10]: the robot centre stays this far above the floor (the robot radius: its bottom in swept space)
     sweep_period_s: 0.1         # s, [0, 10]: odometry poses swept at most this often (the scan period)
+    occluded_by_map: true       # the map's occupied cells occlude the sweep (ground, bushes, trunks); false: the bare cone
+    azimuth_rays: 720           # [8, 7200]: rays per swept pose (0.5 deg)
     forget_outside_window: false  # true: forget the columns outside the map window (the map forgot their obstacles). Forest seed 1, session 5: off 1026.9 s 0 collisions; on: a collision at 397.6 s (z 1.43 m, an 18 deg descent: the floor ignores occlusion either way). Off until the floor is occlusion-aware
   home_file: ""                 # RETURN_HOME target kept here across restarts (run_sim.sh / companion.sh: <run>/state/planner.home); "" = memory only
   limits:

@@ -1,5 +1,7 @@
 #include "slider/core/seen_floor.h"
 
+#include "slider/core/occupancy_query.h"
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -12,6 +14,7 @@ void SeenFloorConfig::validate() const {
   if (!(range_m > 0.0 && range_m <= 100.0)) bad("range_m must be in (0, 100] m");
   if (!(min_elevation_deg >= -89.0 && min_elevation_deg <= 0.0)) bad("min_elevation_deg must be in [-89, 0] deg");
   if (!(clearance_m >= -10.0 && clearance_m <= 10.0)) bad("clearance_m must be in [-10, 10] m");
+  if (azimuth_rays < 8 || azimuth_rays > 7200) bad("azimuth_rays must be in [8, 7200]");
 }
 
 SeenFloor::SeenFloor(const SeenFloorConfig& cfg) : cfg_(cfg) {
@@ -26,10 +29,16 @@ float& SeenFloor::slot(std::int64_t cx, std::int64_t cy) {
   return it->second[static_cast<std::size_t>((cy - ty * kTile) * kTile + (cx - tx * kTile))];
 }
 
-void SeenFloor::addSensorPose(const Vec3& q) {
+void SeenFloor::addSensorPose(const Vec3& q, const OccupancyQuery* occluders) {
   if (!allFinite(q)) throw std::invalid_argument("SeenFloor::addSensorPose: sensor position is not finite");
   last_key_ = std::numeric_limits<std::int64_t>::min();
   last_tile_ = nullptr;
+  if (occluders != nullptr) sweepOccluded(q, *occluders);
+  else sweepCone(q);
+  lowerBodyColumn(q);
+}
+
+void SeenFloor::sweepCone(const Vec3& q) {
   const double c = cfg_.column_m, r = cfg_.range_m;
   const std::int64_t x0 = column(q.x() - r), x1 = column(q.x() + r);
   const std::int64_t y0 = column(q.y() - r), y1 = column(q.y() + r);
@@ -47,6 +56,63 @@ void SeenFloor::addSensorPose(const Vec3& q) {
       f = std::min(f, z);
     }
   }
+}
+
+void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
+  const double c = cfg_.column_m, r = cfg_.range_m, res = occ.resolution();
+  const std::int64_t x0 = column(q.x() - r), y0 = column(q.y() - r);
+  const std::int64_t nx = column(q.x() + r) - x0 + 1, ny = column(q.y() + r) - y0 + 1;
+  claim_.assign(static_cast<std::size_t>(nx * ny), -std::numeric_limits<float>::infinity());
+  shadow_.assign(static_cast<std::size_t>(nx * ny), 0);
+  auto at = [&](double x, double y) {
+    return static_cast<std::size_t>((column(y) - y0) * nx + (column(x) - x0));
+  };
+  const auto k_top = static_cast<std::int64_t>(std::floor(q.z() / res));  // the cell holding the sensor height
+  const double reach = 0.71 * res;  // a cell's top face extends this far beyond the step point
+  for (int a = 0; a < cfg_.azimuth_rays; ++a) {
+    const double az = 2.0 * M_PI * (a + 0.5) / cfg_.azimuth_rays;
+    const double dx = std::cos(az), dy = std::sin(az);
+    double t_low = -slope_;  // tan of the lowest beam that has passed every obstacle so far
+    bool ended = false;
+    for (double h = 0.5 * res; h <= r; h += res) {
+      const double x = q.x() + h * dx, y = q.y() + h * dy;
+      const std::size_t i = at(x, y);
+      if (ended) {
+        shadow_[i] = 1;
+        continue;
+      }
+      // The highest occupied cell between the lowest beam and the sensor height.
+      const auto k_low = static_cast<std::int64_t>(std::floor((q.z() + h * t_low) / res));
+      for (std::int64_t k = k_top; k >= k_low; --k) {
+        if (!occ.isOccupied(Vec3(x, y, (static_cast<double>(k) + 0.5) * res))) continue;
+        const double top = static_cast<double>(k + 1) * res;
+        if (top >= q.z()) ended = true;  // at the sensor's height: the beams end here
+        else t_low = std::max(t_low, (top - q.z()) / (h + reach));
+        break;
+      }
+      if (ended) {
+        shadow_[i] = 1;
+        continue;
+      }
+      claim_[i] = std::max(claim_[i], static_cast<float>(q.z() + h * t_low));
+    }
+  }
+  for (std::int64_t j = 0; j < ny; ++j) {
+    const double lo_y = static_cast<double>(y0 + j) * c, hi_y = lo_y + c;
+    const double far_y = std::max(std::abs(lo_y - q.y()), std::abs(hi_y - q.y()));
+    for (std::int64_t i = 0; i < nx; ++i) {
+      const auto k = static_cast<std::size_t>(j * nx + i);
+      if (shadow_[k] || !std::isfinite(claim_[k])) continue;
+      const double lo_x = static_cast<double>(x0 + i) * c, hi_x = lo_x + c;
+      const double far_x = std::max(std::abs(lo_x - q.x()), std::abs(hi_x - q.x()));
+      if (far_x * far_x + far_y * far_y > r * r) continue;  // part of the column out of range
+      float& f = slot(x0 + i, y0 + j);
+      f = std::min(f, claim_[k]);
+    }
+  }
+}
+
+void SeenFloor::lowerBodyColumn(const Vec3& q) {
   // The robot body was at q, so its own column is free down to q.z - clearance_m: hovering,
   // turning on the spot and the start pose are allowed (a descent there is not).
   if (cfg_.clearance_m > 0.0) {

@@ -51,6 +51,8 @@ class PlannerNode {
     sf.get("clearance_m", sf_cfg.clearance_m, {-10.0, 10.0}, "m");
     sf.get("sweep_period_s", sweep_period_s_, {0.0, 10.0}, "s");
     sf.get("forget_outside_window", forget_outside_window_);
+    sf.get("occluded_by_map", floor_occluded_);
+    sf.get("azimuth_rays", sf_cfg.azimuth_rays, {8, 7200});
     if (sf_cfg.enabled) seen_floor_.emplace(sf_cfg);
     map_ = core::FlightEnvelopeQuery(replica_, band_min_z_, band_max_z_, seen_floor_ ? &*seen_floor_ : nullptr);
     c.get("home_file", home_file_);
@@ -153,7 +155,7 @@ class PlannerNode {
     const node::TimeNs since = o.stamp_ns - last_sweep_ns_;
     if (seen_floor_ && (!have_sweep_ || since < 0 || since >= static_cast<node::TimeNs>(sweep_period_s_ * 1e9))) {
       auto t = ctx_.stats().time("planner.seen_floor");
-      seen_floor_->addSensorPose(o.pose_w.position);
+      seen_floor_->addSensorPose(o.pose_w.position, floor_occluded_ ? &replica_ : nullptr);
       last_sweep_ns_ = o.stamp_ns;
       have_sweep_ = true;
       ctx_.stats().setBytes("planner.seen_floor", seen_floor_->bytes());
@@ -267,6 +269,7 @@ class PlannerNode {
   std::optional<core::SeenFloor> seen_floor_;
   double sweep_period_s_ = 0.1;
   bool forget_outside_window_ = false;
+  bool floor_occluded_ = true;  // the map's occupied cells occlude the sweep
   node::TimeNs last_sweep_ns_ = 0;
   bool have_sweep_ = false;
   std::uint32_t last_map_seq_ = 0;  // last map/update seq (a restarted sliding_map starts again at 1)

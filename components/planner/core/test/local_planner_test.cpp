@@ -397,6 +397,55 @@ TEST(SeenFloor, ConeFloorPerColumnMatchesTheDefinition) {
   EXPECT_GT(f.bytes(), f.tiles() * 1024);
 }
 
+TEST(SeenFloor, TheMapOccludesTheSweep) {
+  // Open ground (z in [0, 0.1]) and a sensor at 0.93 m: the -7 deg beam meets the ground
+  // 6.8 m out; beyond, the bare cone claims space under the ground (-0.58 m at 12.3 m),
+  // the occluded sweep the ground's top. A box 0.6 m high at x in [6, 6.5]: behind it the
+  // beams pass over its top. A pillar taller than the sensor at y = 5: nothing behind it
+  // is claimed.
+  TestGrid g(Vec3(-20, -20, 0), Vec3(20, 20, 4), 0.1);
+  g.addBox(Vec3(-20, -20, 0.0), Vec3(20, 20, 0.05));
+  core::SeenFloorConfig c;
+  core::SeenFloor cone(c), occ(c);
+  const Vec3 q(0.05, 0.05, 0.93);
+  cone.addSensorPose(q);
+  occ.addSensorPose(q, &g);
+  EXPECT_NEAR(cone.floorAt(-12.2, 0.25), 0.93 - std::tan(7.0 * M_PI / 180.0) * 12.05, 1e-3);  // nearest point (-12, 0.05)
+  EXPECT_NEAR(occ.floorAt(-12.2, 0.25), 0.1, 0.02);  // the ground's top, not below it
+  EXPECT_NEAR(occ.floorAt(-3.2, 0.25), cone.floorAt(-3.2, 0.25), 0.02);  // before the ground blocks: the cone
+  EXPECT_NEAR(occ.floorAt(0.1, 0.1), 0.63, 1e-5);  // the body's own column
+  g.addBox(Vec3(6.0, -2, 0.0), Vec3(6.45, 2, 0.55));
+  g.addBox(Vec3(-0.25, 5.0, 0.0), Vec3(0.25, 5.45, 3.0));
+  core::SeenFloor occ2(c);
+  occ2.addSensorPose(q, &g);
+  // Behind the box at 10 m: over its top (0.6 m at 6.45 m): 0.93 - 0.33 * 10 / 6.5 = 0.42 m.
+  const float behind = occ2.floorAt(10.2, 0.2);
+  EXPECT_GT(behind, 0.38f);
+  EXPECT_LT(behind, 0.5f);
+  EXPECT_TRUE(std::isinf(occ2.floorAt(0.1, 9.2)));  // behind the pillar
+  EXPECT_TRUE(std::isfinite(cone.floorAt(0.1, 9.2)));
+  EXPECT_TRUE(std::isfinite(occ2.floorAt(-0.1, -9.2)));  // the other side is open
+  // Without obstacles the occluded sweep is the cone (to a step of the march).
+  TestGrid empty(Vec3(-20, -20, -5), Vec3(20, 20, 4), 0.1);
+  core::SeenFloor open(c);
+  const Vec3 q2(1.3, -2.2, 2.5);
+  open.addSensorPose(q2, &empty);
+  core::SeenFloor bare(c);
+  bare.addSensorPose(q2);
+  int compared = 0;
+  for (double x = -12; x <= 14; x += 0.5)
+    for (double y = -15; y <= 11; y += 0.5) {
+      const float a = open.floorAt(x + 0.25, y + 0.25), b = bare.floorAt(x + 0.25, y + 0.25);
+      ASSERT_EQ(std::isinf(a), std::isinf(b)) << x << " " << y;
+      if (std::isinf(a)) continue;
+      EXPECT_NEAR(a, b, 0.02) << x << " " << y;
+      ++compared;
+    }
+  EXPECT_GT(compared, 1500);
+  c.azimuth_rays = 4;
+  EXPECT_THROW(core::SeenFloor{c}, std::invalid_argument);
+}
+
 TEST(SeenFloor, ForgetsTheColumnsTheMapWindowLeft) {
   core::SeenFloorConfig cfg;
   cfg.enabled = true;
