@@ -9,7 +9,7 @@ viewpoint:
     distances_m: [2.0, 2.8, 3.6, 4.4]          # m, each (0, range_m]
     azimuth_offsets_deg: [0.0, -30.0, 30.0, -60.0, 60.0]
     height_offsets_m: [0.0, -1.0, 1.0]         # m
-    min_height_m: 0.5        # m: flight band
+    min_height_m: 0.7        # m: flight band (0.5 is the ground layer's edge: ground top 0.1 + inflation 0.4; three forest runs touched the ground at z 0.33-0.40 m going for viewpoints there)
     max_height_m: 3.5        # m
     max_gain_samples: 32     # voxels tested per candidate, [1, 1e6] (64 -> 32: Can. 9.2 -> 6.4 ms mean on the recorded forest flight)
     min_gain: 1              # voxels, [1, 1e6]

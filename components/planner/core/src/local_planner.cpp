@@ -70,14 +70,14 @@ Aabb shrink(const Aabb& b, double m) {
 // inflated layer to get out, but never deeper into it than where it started.
 double inflatedDepth(const core::OccupancyQuery& map, const Vec3& p, double max_m) {
   if (!map.isInflated(p)) return 0.0;
-  const double res = map.resolution();
+  const double step = 0.25 * map.resolution();  // a cell step let each replan sink 0.15 m (see check)
   double best = max_m;
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
         const Vec3 dir = Vec3(dx, dy, dz).normalized();
-        for (double r = res; r < best; r += res) {
+        for (double r = step; r < best; r += step) {
           if (!map.isInflated(p + dir * r)) {
             best = r;
             break;
@@ -243,12 +243,15 @@ TrajectoryCheck LocalPlanner::check(const Trajectory& traj, const core::Occupanc
     c.max_accel = std::max(c.max_accel, s.acceleration.norm());
     c.max_yaw_rate = std::max(c.max_yaw_rate, std::abs(s.yaw_rate));
     if (escaping && (s.position - *escape_from).norm() > cfg_.start_escape_m) escaping = false;
-    // Escaping: inflated samples are allowed, but none deeper than the start (half a cell of
+    // Escaping: inflated samples are allowed, but none deeper than the start (a quarter cell of
     // slack for the direction sampling). A start 0.03 m inside the layer over a shelf top must
-    // not let the trajectory sink onto the shelf (garage seed 1, collision at t = 26 s).
+    // not let the trajectory sink onto the shelf (garage seed 1, collision at t = 26 s). The
+    // depth was measured in whole cells with half a cell of slack: every 0.1 s replan could
+    // sink up to 0.15 m deeper, and a robot at the ground layer's edge (0.5 m) sank to 0.33 m
+    // (forest seed 1, greedy, 510.7 s, session 6).
     const bool hit = map.isInflated(s.position) &&
                      (!escaping || (cfg_.escape_never_deeper &&
-                                    inflatedDepth(map, s.position, depth_max) > start_depth + 0.5 * map.resolution()));
+                                    inflatedDepth(map, s.position, depth_max) > start_depth + 0.25 * map.resolution()));
     if (hit && c.collision_free) {
       c.collision_free = false;
       c.first_collision_s = tt;

@@ -304,6 +304,16 @@ TEST(LocalPlanner, EscapeFromTheInflatedLayerNeverGoesDeeper) {
   LocalPlannerConfig any_escape;
   any_escape.escape_never_deeper = false;
   EXPECT_TRUE(LocalPlanner(any_escape).check(traj(Vec3(0.3, 0, 1.05)), g, &start).collision_free);
+  // Less than a cell: from 0.01 m inside the layer, 0.08 m deeper is rejected (whole-cell
+  // depths with half a cell of slack accepted it, and each replan could sink again).
+  const Vec3 edge(0, 0, 1.29);
+  ASSERT_TRUE(g.isInflated(edge));
+  core::Trajectory sink;
+  sink.pieces = solveMinJerk({edge, Vec3(0.3, 0, 1.21)}, {1.0}, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero());
+  EXPECT_FALSE(lp.check(sink, g, &edge).collision_free);
+  core::Trajectory level;
+  level.pieces = solveMinJerk({edge, Vec3(0.3, 0, 1.29)}, {1.0}, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero());
+  EXPECT_TRUE(lp.check(level, g, &edge).collision_free);
 }
 
 TEST(FlightEnvelopeQuery, BandIsInflatedObstacleButNotRawOccupancy) {
