@@ -30,7 +30,7 @@ struct TargetSelectorConfig {
   double min_speed_for_direction = 0.3;// m/s, [0, 10]: below it no direction penalty
   double no_path_factor = 3.0;         // no graph path: Euclidean distance times this, [1, 100]
   double hysteresis_ratio = 0.8;       // switch goal only if new cost < ratio * keep cost, (0, 1]
-  bool follow_previous_tour = true;    // tour mode, no current goal: the same hysteresis for the previous tour's first VC still present
+  bool follow_previous_tour = false;    // tour mode, no current goal: the same hysteresis for the previous tour's first VC still present
   double goal_reached_dist_m = 0.6;    // m, (0, 10]
   double goal_reached_yaw_rad = M_PI;  // rad, (0, pi]
   AtspConfig atsp;                     // solver for the VC tour and the in-VC order
