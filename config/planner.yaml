@@ -10,7 +10,7 @@ planner:
   flight_band:                  # robot-centre height band (m, world z): the planner treats space outside it as obstacle
     min_z_m: -10000.0           # m, [-1e4, 1e4]: off by default; garage and campus scenarios set 0.5 (the LiDAR, -7 deg, does not see the floor under the robot: garage seed 1 sank to z 0.18 m without it)
     max_z_m: 10000.0            # m, > min_z_m
-  seen_floor:                   # the LiDAR FoV's swept floor per column: a robot centre more than tolerance_m below it is obstacle (no descent into space no beam reached)
+  seen_floor:                   # the lowest height the LiDAR beams passed per column: a robot centre less than clearance_m above it is obstacle (no descent into space no beam reached)
     enabled: true
     column_m: 0.5               # m, (0.05, 5]
     range_m: 13.0               # m: the LiDAR's range (sim.lidar.max_range_m)
@@ -19,7 +19,7 @@ planner:
     sweep_period_s: 0.1         # s, [0, 10]: odometry poses swept at most this often (the scan period)
     occluded_by_map: true       # the map's occupied cells occlude the sweep (ground, bushes, trunks); false: the bare cone
     azimuth_rays: 720           # [8, 7200]: rays per swept pose (0.5 deg)
-    forget_outside_window: false  # true: forget the columns outside the map window (the map forgot their obstacles). Forest seed 1, session 5: off 1026.9 s 0 collisions; on: a collision at 397.6 s (z 1.43 m, an 18 deg descent: the floor ignores occlusion either way). Off until the floor is occlusion-aware
+    forget_outside_window: false  # true: forget the columns outside the map window. The occluded floor's claims already hold the tops of the obstacles the beams passed, so they are kept (forest seed 1 with it on and the old cone floor: 49 goals abandoned, session 6)
   home_file: ""                 # RETURN_HOME target kept here across restarts (run_sim.sh / companion.sh: <run>/state/planner.home); "" = memory only
   limits:
     v_max: 5.0                  # m/s, [0.1, 20]
