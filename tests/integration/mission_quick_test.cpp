@@ -86,8 +86,8 @@ TEST(MissionQuick, LockstepTwiceWithOneSeedGivesTheSameTrajectory) {
 
 // Issue 10's --quick outcome, in the default suite: the forest mission (seed 1) ends with
 // every target found, without a collision or a limit violation, every component up, and
-// the report complete. Lockstep makes it the same flight on every machine (1082 s of sim
-// time to the 16th target when this was written; 10–15 minutes here).
+// the report complete. Lockstep makes it the same flight on every machine (840 s of sim
+// time to the 16th target in session 6, 1082 s in session 4; 10–15 minutes here).
 TEST(MissionQuick, ForestLockstepFindsEveryTarget) {
   const MissionRun m = runMission({"--seed", "1", "--time-limit", "1500", "--set",
                                    "ground_station.mission.end_on_all_targets_found=true"},
