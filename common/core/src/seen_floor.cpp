@@ -29,6 +29,13 @@ float& SeenFloor::slot(std::int64_t cx, std::int64_t cy) {
   return it->second[static_cast<std::size_t>((cy - ty * kTile) * kTile + (cx - tx * kTile))];
 }
 
+bool SeenFloor::withinRange(std::int64_t cx, std::int64_t cy, const Vec3& q) const {
+  const double c = cfg_.column_m, lo_x = static_cast<double>(cx) * c, lo_y = static_cast<double>(cy) * c;
+  const double far_x = std::max(std::abs(lo_x - q.x()), std::abs(lo_x + c - q.x()));
+  const double far_y = std::max(std::abs(lo_y - q.y()), std::abs(lo_y + c - q.y()));
+  return far_x * far_x + far_y * far_y <= cfg_.range_m * cfg_.range_m;
+}
+
 void SeenFloor::addSensorPose(const Vec3& q, const OccupancyQuery* occluders) {
   if (!allFinite(q)) throw std::invalid_argument("SeenFloor::addSensorPose: sensor position is not finite");
   last_key_ = std::numeric_limits<std::int64_t>::min();
@@ -45,11 +52,9 @@ void SeenFloor::sweepCone(const Vec3& q) {
   for (std::int64_t cy = y0; cy <= y1; ++cy) {
     const double lo_y = static_cast<double>(cy) * c, hi_y = lo_y + c;
     const double near_y = std::clamp(q.y(), lo_y, hi_y) - q.y();
-    const double far_y = std::max(std::abs(lo_y - q.y()), std::abs(hi_y - q.y()));
     for (std::int64_t cx = x0; cx <= x1; ++cx) {
+      if (!withinRange(cx, cy, q)) continue;
       const double lo_x = static_cast<double>(cx) * c, hi_x = lo_x + c;
-      const double far_x = std::max(std::abs(lo_x - q.x()), std::abs(hi_x - q.x()));
-      if (far_x * far_x + far_y * far_y > r * r) continue;  // part of the column out of range
       const double near_x = std::clamp(q.x(), lo_x, hi_x) - q.x();
       const auto z = static_cast<float>(q.z() - slope_ * std::sqrt(near_x * near_x + near_y * near_y));
       float& f = slot(cx, cy);
@@ -59,7 +64,7 @@ void SeenFloor::sweepCone(const Vec3& q) {
 }
 
 void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
-  const double c = cfg_.column_m, r = cfg_.range_m, res = occ.resolution();
+  const double r = cfg_.range_m, res = occ.resolution();
   const std::int64_t x0 = column(q.x() - r), y0 = column(q.y() - r);
   const std::int64_t nx = column(q.x() + r) - x0 + 1, ny = column(q.y() + r) - y0 + 1;
   claim_.assign(static_cast<std::size_t>(nx * ny), -std::numeric_limits<float>::infinity());
@@ -98,14 +103,9 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
     }
   }
   for (std::int64_t j = 0; j < ny; ++j) {
-    const double lo_y = static_cast<double>(y0 + j) * c, hi_y = lo_y + c;
-    const double far_y = std::max(std::abs(lo_y - q.y()), std::abs(hi_y - q.y()));
     for (std::int64_t i = 0; i < nx; ++i) {
       const auto k = static_cast<std::size_t>(j * nx + i);
-      if (shadow_[k] || !std::isfinite(claim_[k])) continue;
-      const double lo_x = static_cast<double>(x0 + i) * c, hi_x = lo_x + c;
-      const double far_x = std::max(std::abs(lo_x - q.x()), std::abs(hi_x - q.x()));
-      if (far_x * far_x + far_y * far_y > r * r) continue;  // part of the column out of range
+      if (shadow_[k] || !std::isfinite(claim_[k]) || !withinRange(x0 + i, y0 + j, q)) continue;
       float& f = slot(x0 + i, y0 + j);
       f = std::min(f, claim_[k]);
     }

@@ -74,6 +74,8 @@ class SeenFloor {
   }
   // Floor division: the tile holding column c (negative columns included).
   [[nodiscard]] static std::int64_t tileOf(std::int64_t c) { return c >= 0 ? c / kTile : -((-c + kTile - 1) / kTile); }
+  // True when all of column (cx, cy) lies within range_m of q (horizontally).
+  [[nodiscard]] bool withinRange(std::int64_t cx, std::int64_t cy, const Vec3& q) const;
   // The floor of column (cx, cy), its tile created (all +infinity) when new.
   float& slot(std::int64_t cx, std::int64_t cy);
   [[nodiscard]] std::int64_t column(double v) const { return static_cast<std::int64_t>(std::floor(v / cfg_.column_m)); }
