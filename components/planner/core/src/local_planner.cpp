@@ -68,9 +68,13 @@ Aabb shrink(const Aabb& b, double m) {
 // 26 directions at resolution steps, up to max_m (0 when p itself is free, max_m when nothing
 // free is found). Used while escaping from an inflated start: the trajectory may cross the
 // inflated layer to get out, but never deeper into it than where it started.
+// Depth resolution of inflatedDepth and the escape's slack, in cells (a whole cell let each
+// replan sink 0.15 m, see check).
+constexpr double kDepthStepCells = 0.25;
+
 double inflatedDepth(const core::OccupancyQuery& map, const Vec3& p, double max_m) {
   if (!map.isInflated(p)) return 0.0;
-  const double step = 0.25 * map.resolution();  // a cell step let each replan sink 0.15 m (see check)
+  const double step = kDepthStepCells * map.resolution();
   double best = max_m;
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
@@ -251,7 +255,7 @@ TrajectoryCheck LocalPlanner::check(const Trajectory& traj, const core::Occupanc
     // (forest seed 1, greedy, 510.7 s, session 6).
     const bool hit = map.isInflated(s.position) &&
                      (!escaping || (cfg_.escape_never_deeper &&
-                                    inflatedDepth(map, s.position, depth_max) > start_depth + 0.25 * map.resolution()));
+                                    inflatedDepth(map, s.position, depth_max) > start_depth + kDepthStepCells * map.resolution()));
     if (hit && c.collision_free) {
       c.collision_free = false;
       c.first_collision_s = tt;
