@@ -10,12 +10,13 @@ planner:
   flight_band:                  # robot-centre height band (m, world z): the planner treats space outside it as obstacle
     min_z_m: -10000.0           # m, [-1e4, 1e4]: off by default; garage and campus scenarios set 0.5 (the LiDAR, -7 deg, does not see the floor under the robot: garage seed 1 sank to z 0.18 m without it)
     max_z_m: 10000.0            # m, > min_z_m
-  seen_floor:                   # the lowest height the LiDAR beams passed per column: a robot centre less than clearance_m above it is obstacle (no descent into space no beam reached)
+  seen_floor:                   # per column the span of heights the LiDAR beams swept (lowest to highest beam): a robot whose bottom (centre - clearance_m) lies outside it is obstacle (no descent into space no beam reached)
     enabled: true
     column_m: 0.5               # m, (0.05, 5]
     range_m: 13.0               # m: the LiDAR's range (sim.lidar.max_range_m)
     min_elevation_deg: -7.0     # deg, [-89, 0]: the LiDAR's lowest beam (sim.lidar.fov_min_deg)
-    clearance_m: 0.3            # m, [-10, 10]: the robot centre stays this far above the floor (the robot radius: its bottom in swept space)
+    max_elevation_deg: 52.0     # deg, (0, 89]: the LiDAR's highest beam (sim.lidar.fov_max_deg): a claim holds up to it
+    clearance_m: 0.3            # m, [-10, 10]: the robot centre stays this far above the floor of every column its disc of this radius touches (the robot radius: its bottom in swept space, and not into a wall's column)
     sweep_period_s: 0.1         # s, [0, 10]: odometry poses swept at most this often (the scan period)
     occluded_by_map: true       # the map's occupied cells occlude the sweep (ground, bushes, trunks); false: the bare cone
     azimuth_rays: 720           # [8, 7200]: rays per swept pose (0.5 deg)
@@ -40,4 +41,7 @@ planner:
     corridor_max_grow_m: 2.0    # m, [0.1, 20]: box growth beyond its seed per side
     yaw_view_dist_m: 3.0        # m, [0, 100]: turn to the goal yaw within this distance
     keep_previous_min_s: 0.5    # s, [0, 10]: a failed plan keeps flying the previous trajectory when the robot is on it, this much is left and it is still free (it ends at rest); 0 = every failure brakes
+    cruise_speed_ratio: 0.8     # [0.01, 1]: the time allocation's cruise speed / v_max (pieces over the limits are stretched after)
+    alloc_accel_ratio: 0.5      # [0.01, 1]: the time allocation's acceleration / a_max
+    relax_corridor: false       # true: no trajectory inside the corridor within the limits -> the unsplit waypoints refined for the limits only, the dense map check decides
     escape_never_deeper: true   # true: escaping an inflated start never goes deeper into the layer (forest seed 1 with the seen floor and this off: sank from 0.62 to 0.39 m onto the ground at 589 s)

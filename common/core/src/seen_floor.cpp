@@ -13,6 +13,7 @@ void SeenFloorConfig::validate() const {
   if (!(column_m > 0.05 && column_m <= 5.0)) bad("column_m must be in (0.05, 5] m");
   if (!(range_m > 0.0 && range_m <= 100.0)) bad("range_m must be in (0, 100] m");
   if (!(min_elevation_deg >= -89.0 && min_elevation_deg <= 0.0)) bad("min_elevation_deg must be in [-89, 0] deg");
+  if (!(max_elevation_deg > 0.0 && max_elevation_deg <= 89.0)) bad("max_elevation_deg must be in (0, 89] deg");
   if (!(clearance_m >= -10.0 && clearance_m <= 10.0)) bad("clearance_m must be in [-10, 10] m");
   if (azimuth_rays < 8 || azimuth_rays > 7200) bad("azimuth_rays must be in [8, 7200]");
 }
@@ -20,12 +21,13 @@ void SeenFloorConfig::validate() const {
 SeenFloor::SeenFloor(const SeenFloorConfig& cfg) : cfg_(cfg) {
   cfg_.validate();
   slope_ = std::tan(-cfg_.min_elevation_deg * M_PI / 180.0);
+  slope_up_ = std::tan(cfg_.max_elevation_deg * M_PI / 180.0);
 }
 
-float& SeenFloor::slot(std::int64_t cx, std::int64_t cy) {
+SeenFloor::Span& SeenFloor::slot(std::int64_t cx, std::int64_t cy) {
   const std::int64_t tx = tileOf(cx), ty = tileOf(cy);
   auto [it, inserted] = tiles_.try_emplace(tileKey(tx, ty));
-  if (inserted) it->second.fill(std::numeric_limits<float>::infinity());
+  if (inserted) it->second.fill(Span{});
   return it->second[static_cast<std::size_t>((cy - ty * kTile) * kTile + (cx - tx * kTile))];
 }
 
@@ -36,13 +38,33 @@ bool SeenFloor::withinRange(std::int64_t cx, std::int64_t cy, const Vec3& q) con
   return far_x * far_x + far_y * far_y <= cfg_.range_m * cfg_.range_m;
 }
 
+float SeenFloor::spanTop(std::int64_t cx, std::int64_t cy, const Vec3& q) const {
+  const double c = cfg_.column_m, lo_x = static_cast<double>(cx) * c, lo_y = static_cast<double>(cy) * c;
+  const double near_x = std::clamp(q.x(), lo_x, lo_x + c) - q.x(), near_y = std::clamp(q.y(), lo_y, lo_y + c) - q.y();
+  const double far_x = std::max(std::abs(lo_x - q.x()), std::abs(lo_x + c - q.x()));
+  const double far_y = std::max(std::abs(lo_y - q.y()), std::abs(lo_y + c - q.y()));
+  const double up = slope_up_ * std::sqrt(near_x * near_x + near_y * near_y);
+  const double by_range = std::sqrt(std::max(0.0, cfg_.range_m * cfg_.range_m - far_x * far_x - far_y * far_y));
+  return static_cast<float>(q.z() + std::min(up, by_range));
+}
+
+void SeenFloor::merge(Span& s, float lo, float hi) {
+  if (!(lo <= hi)) return;
+  if (s.lo <= s.hi && lo <= s.hi && hi >= s.lo) {
+    s.lo = std::min(s.lo, lo);
+    s.hi = std::max(s.hi, hi);
+  } else {
+    s = Span{lo, hi};
+  }
+}
+
 void SeenFloor::addSensorPose(const Vec3& q, const OccupancyQuery* occluders) {
   if (!allFinite(q)) throw std::invalid_argument("SeenFloor::addSensorPose: sensor position is not finite");
   last_key_ = std::numeric_limits<std::int64_t>::min();
   last_tile_ = nullptr;
   if (occluders != nullptr) sweepOccluded(q, *occluders);
   else sweepCone(q);
-  lowerBodyColumn(q);
+  lowerBodyColumns(q);
 }
 
 void SeenFloor::sweepCone(const Vec3& q) {
@@ -57,8 +79,7 @@ void SeenFloor::sweepCone(const Vec3& q) {
       const double lo_x = static_cast<double>(cx) * c, hi_x = lo_x + c;
       const double near_x = std::clamp(q.x(), lo_x, hi_x) - q.x();
       const auto z = static_cast<float>(q.z() - slope_ * std::sqrt(near_x * near_x + near_y * near_y));
-      float& f = slot(cx, cy);
-      f = std::min(f, z);
+      merge(slot(cx, cy), z, spanTop(cx, cy, q));
     }
   }
 }
@@ -92,7 +113,7 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
         if (!occ.isOccupied(Vec3(x, y, (static_cast<double>(k) + 0.5) * res))) continue;
         const double top = static_cast<double>(k + 1) * res;
         if (top >= q.z()) ended = true;  // at the sensor's height: the beams end here
-        else t_low = std::max(t_low, (top - q.z()) / (h + reach));
+        else t_low = std::max(t_low, (top + res - q.z()) / (h + reach));  // a cell over the top (as the inflation's cell)
         break;
       }
       if (ended) {
@@ -106,22 +127,55 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
     for (std::int64_t i = 0; i < nx; ++i) {
       const auto k = static_cast<std::size_t>(j * nx + i);
       if (shadow_[k] || !std::isfinite(claim_[k]) || !withinRange(x0 + i, y0 + j, q)) continue;
-      float& f = slot(x0 + i, y0 + j);
-      f = std::min(f, claim_[k]);
+      merge(slot(x0 + i, y0 + j), claim_[k], spanTop(x0 + i, y0 + j, q));
     }
   }
 }
 
-void SeenFloor::lowerBodyColumn(const Vec3& q) {
-  // The robot body was at q, so its own column is free down to q.z - clearance_m: hovering,
-  // turning on the spot and the start pose are allowed (a descent there is not).
-  if (cfg_.clearance_m > 0.0) {
-    float& f = slot(column(q.x()), column(q.y()));
-    const double own = q.z() - cfg_.clearance_m;
-    auto own_f = static_cast<float>(own);
-    if (static_cast<double>(own_f) > own) own_f = std::nextafter(own_f, -std::numeric_limits<float>::infinity());
-    f = std::min(f, own_f);  // rounded down: allows(q) holds exactly
+template <class F>
+bool SeenFloor::forEachBodyColumn(const Vec3& p, F&& f) const {
+  const double rad = std::max(cfg_.clearance_m, 0.0), c = cfg_.column_m;
+  const std::int64_t x0 = column(p.x() - rad), x1 = column(p.x() + rad);
+  const std::int64_t y0 = column(p.y() - rad), y1 = column(p.y() + rad);
+  for (std::int64_t cy = y0; cy <= y1; ++cy) {
+    const double lo_y = static_cast<double>(cy) * c;
+    const double dy = std::clamp(p.y(), lo_y, lo_y + c) - p.y();
+    for (std::int64_t cx = x0; cx <= x1; ++cx) {
+      const double lo_x = static_cast<double>(cx) * c;
+      const double dx = std::clamp(p.x(), lo_x, lo_x + c) - p.x();
+      if (dx * dx + dy * dy > rad * rad) continue;  // a corner column the disc misses
+      if (!f(cx, cy)) return false;
+    }
   }
+  return true;
+}
+
+bool SeenFloor::allows(const Vec3& p) const {
+  const double bottom = p.z() - cfg_.clearance_m;
+  const double c = cfg_.column_m;
+  return forEachBodyColumn(p, [&](std::int64_t cx, std::int64_t cy) {
+    const Span s = spanAt((static_cast<double>(cx) + 0.5) * c, (static_cast<double>(cy) + 0.5) * c);
+    return bottom >= static_cast<double>(s.lo) && bottom <= static_cast<double>(s.hi);
+  });
+}
+
+void SeenFloor::lowerBodyColumns(const Vec3& q) {
+  // The robot body was at q, so the columns its disc touches are free from q.z - clearance_m
+  // to q.z + clearance_m: hovering, turning on the spot and the start pose are allowed (a
+  // descent there, or a step towards an unswept column, is not; a climb is, to the body's top).
+  if (cfg_.clearance_m <= 0.0) return;
+  const double own = q.z() - cfg_.clearance_m, top = q.z() + cfg_.clearance_m;
+  auto own_f = static_cast<float>(own), top_f = static_cast<float>(top);
+  if (static_cast<double>(own_f) > own) own_f = std::nextafter(own_f, -std::numeric_limits<float>::infinity());
+  if (static_cast<double>(top_f) < top) top_f = std::nextafter(top_f, std::numeric_limits<float>::infinity());
+  // slot() is not const; the disc's columns are collected first.
+  std::array<std::pair<std::int64_t, std::int64_t>, 64> cols{};
+  std::size_t n = 0;
+  forEachBodyColumn(q, [&](std::int64_t cx, std::int64_t cy) {
+    if (n < cols.size()) cols[n++] = {cx, cy};
+    return n < cols.size();
+  });
+  for (std::size_t i = 0; i < n; ++i) merge(slot(cols[i].first, cols[i].second), own_f, top_f);  // rounded outward: allows(q) holds exactly
 }
 
 void SeenFloor::forgetOutside(const Aabb& box_w) {
@@ -146,12 +200,12 @@ void SeenFloor::forgetOutside(const Aabb& box_w) {
       for (int j = 0; j < kTile; ++j)
         for (int i = 0; i < kTile; ++i)
           if (bx + i < cx0 || bx + i > cx1 || by + j < cy0 || by + j > cy1)
-            it->second[static_cast<std::size_t>(j * kTile + i)] = std::numeric_limits<float>::infinity();
+            it->second[static_cast<std::size_t>(j * kTile + i)] = Span{};
     ++it;
   }
 }
 
-float SeenFloor::floorAt(double x, double y) const {
+SeenFloor::Span SeenFloor::spanAt(double x, double y) const {
   const std::int64_t cx = column(x), cy = column(y);
   const std::int64_t tx = tileOf(cx), ty = tileOf(cy);
   const std::int64_t key = tileKey(tx, ty);
@@ -160,7 +214,7 @@ float SeenFloor::floorAt(double x, double y) const {
     last_key_ = key;
     last_tile_ = it == tiles_.end() ? nullptr : &it->second;
   }
-  if (last_tile_ == nullptr) return std::numeric_limits<float>::infinity();
+  if (last_tile_ == nullptr) return Span{};
   return (*last_tile_)[static_cast<std::size_t>((cy - ty * kTile) * kTile + (cx - tx * kTile))];
 }
 

@@ -48,6 +48,7 @@ class PlannerNode {
     sf.get("column_m", sf_cfg.column_m, {0.05, 5.0}, "m");
     sf.get("range_m", sf_cfg.range_m, {0.1, 100.0}, "m");
     sf.get("min_elevation_deg", sf_cfg.min_elevation_deg, {-89.0, 0.0}, "deg");
+    sf.get("max_elevation_deg", sf_cfg.max_elevation_deg, {0.001, 89.0}, "deg");
     sf.get("clearance_m", sf_cfg.clearance_m, {-10.0, 10.0}, "m");
     sf.get("sweep_period_s", sweep_period_s_, {0.0, 10.0}, "s");
     sf.get("forget_outside_window", forget_outside_window_);
@@ -76,6 +77,9 @@ class PlannerNode {
     loc.get("yaw_view_dist_m", cfg_.local.yaw_view_dist_m, {0.0, 100.0}, "m");
     loc.get("escape_never_deeper", cfg_.local.escape_never_deeper);
     loc.get("keep_previous_min_s", cfg_.local.keep_previous_min_s, {0.0, 10.0}, "s");
+    loc.get("cruise_speed_ratio", cfg_.local.cruise_speed_ratio, {0.01, 1.0});
+    loc.get("alloc_accel_ratio", cfg_.local.alloc_accel_ratio, {0.01, 1.0});
+    loc.get("relax_corridor", cfg_.local.relax_corridor);
     cfg_.selector.mode = mode == "greedy" ? SelectionMode::kGreedyNearest : SelectionMode::kTour;
     cfg_.selector.v_max = cfg_.local.v_max;
     cfg_.selector.yaw_rate_max = cfg_.local.yaw_rate_max;
@@ -248,6 +252,7 @@ class PlannerNode {
     st.set("planner.corridor_boxes", static_cast<std::uint64_t>(out.local.corridor_boxes));
     st.set("planner.refine_iterations", static_cast<std::uint64_t>(out.local.refine_iterations));
     if (out.local.failure != LocalFailure::kNone) st.add(std::string("planner.failed.") + toString(out.local.failure));
+    if (out.local.corridor_relaxed && out.local_success) st.add("planner.corridor_relaxed");  // flown outside the corridor, densely checked
     out.trajectory.stamp_ns = now;
     out.trajectory.seq = seq_;
     out.status.stamp_ns = now;

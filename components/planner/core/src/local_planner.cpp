@@ -586,67 +586,86 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   const double v_along = std::max(0.0, start.velocity_w.dot(dir0));
   std::vector<double> T = allocate(w, v_along, cfg_.cruise_speed_ratio * cfg_.v_max,
                                    cfg_.alloc_accel_ratio * cfg_.a_max, 0.05);
-  std::vector<int> box_of(boxes.size());
-  for (std::size_t k = 0; k < boxes.size(); ++k) box_of[k] = static_cast<int>(k);
+  // Refinement: pieces leaving their box are split (contain), pieces over the limits are
+  // stretched. Without contain only the limits are enforced and the dense check below is the
+  // safety test (the corridor is how a trajectory is found, the dense check what it must pass).
+  const std::vector<Vec3> w0 = w;
+  const std::vector<double> T0 = T;
   std::vector<PolyPiece> pcs;
-  bool ok = false;
+  bool ok = false, left_corridor = false;
   int it = 0;
-  for (; it < cfg_.max_refine_iterations && !ok; ++it) {
-    try {
-      pcs = solveMinJerk(w, T, start.velocity_w, start.acceleration_w, Vec3::Zero(), Vec3::Zero());
-    } catch (const std::exception&) {
-      break;  // degenerate system: reported as kTrajectoryFailed below
-    }
-    // Corridor containment per piece.
-    std::vector<std::size_t> bad;
-    for (std::size_t k = 0; k < pcs.size(); ++k) {
-      const Aabb& b = boxes[static_cast<std::size_t>(box_of[k])];
-      const Aabb bt{b.min - Vec3::Constant(1e-6), b.max + Vec3::Constant(1e-6)};
-      for (double t = 0.0; t <= pcs[k].duration_s; t += cfg_.check_dt_s)
-        if (!bt.contains(pieceEval(pcs[k], t, 0))) { bad.push_back(k); break; }
-    }
-    if (!bad.empty() && pcs.size() + bad.size() <= 80) {
-      for (auto kit = bad.rbegin(); kit != bad.rend(); ++kit) {
-        const std::size_t k = *kit;
-        const Vec3 m = 0.5 * (w[k] + w[k + 1]);
-        w.insert(w.begin() + static_cast<std::ptrdiff_t>(k + 1), m);
-        const double half = 0.5 * T[k] * cfg_.corridor_slowdown;
-        T[k] = half;
-        T.insert(T.begin() + static_cast<std::ptrdiff_t>(k + 1), half);
-        box_of.insert(box_of.begin() + static_cast<std::ptrdiff_t>(k + 1), box_of[k]);
+  auto refine = [&](bool contain) {
+    w = w0;
+    T = T0;
+    std::vector<int> box_of(boxes.size());
+    for (std::size_t k = 0; k < boxes.size(); ++k) box_of[k] = static_cast<int>(k);
+    ok = false;
+    for (it = 0; it < cfg_.max_refine_iterations && !ok; ++it) {
+      try {
+        pcs = solveMinJerk(w, T, start.velocity_w, start.acceleration_w, Vec3::Zero(), Vec3::Zero());
+      } catch (const std::exception&) {
+        break;  // degenerate system: reported as kTrajectoryFailed below
       }
-      continue;
-    }
-    if (!bad.empty()) break;
-    // Limits per piece: stretch only the pieces that exceed them (and their neighbours a bit).
-    const double vl = std::max(cfg_.v_max, speed0), al = std::max(cfg_.a_max, start.acceleration_w.norm());
-    std::vector<double> scale(pcs.size(), 1.0);
-    bool over = false;
-    for (std::size_t k = 0; k < pcs.size(); ++k) {
-      double pv = 0.0, pa = 0.0;
-      for (double t = 0.0;; t += cfg_.check_dt_s) {
-        const double tt = std::min(t, pcs[k].duration_s);
-        pv = std::max(pv, pieceEval(pcs[k], tt, 1).norm());
-        pa = std::max(pa, pieceEval(pcs[k], tt, 2).norm());
-        if (tt >= pcs[k].duration_s) break;
+      // Corridor containment per piece.
+      std::vector<std::size_t> bad;
+      for (std::size_t k = 0; contain && k < pcs.size(); ++k) {
+        const Aabb& b = boxes[static_cast<std::size_t>(box_of[k])];
+        const Aabb bt{b.min - Vec3::Constant(1e-6), b.max + Vec3::Constant(1e-6)};
+        for (double t = 0.0; t <= pcs[k].duration_s; t += cfg_.check_dt_s)
+          if (!bt.contains(pieceEval(pcs[k], t, 0))) { bad.push_back(k); break; }
       }
-      const double r = std::max(pv / vl, std::sqrt(pa / al));
-      if (r > 1.0) {
-        over = true;
-        const double f = std::clamp(r * 1.05, 1.05, 1.6);
-        scale[k] = std::max(scale[k], f);
-        if (k > 0) scale[k - 1] = std::max(scale[k - 1], std::sqrt(f));
-        if (k + 1 < pcs.size()) scale[k + 1] = std::max(scale[k + 1], std::sqrt(f));
+      left_corridor = !bad.empty();
+      if (!bad.empty() && pcs.size() + bad.size() <= 80) {
+        for (auto kit = bad.rbegin(); kit != bad.rend(); ++kit) {
+          const std::size_t k = *kit;
+          const Vec3 m = 0.5 * (w[k] + w[k + 1]);
+          w.insert(w.begin() + static_cast<std::ptrdiff_t>(k + 1), m);
+          const double half = 0.5 * T[k] * cfg_.corridor_slowdown;
+          T[k] = half;
+          T.insert(T.begin() + static_cast<std::ptrdiff_t>(k + 1), half);
+          box_of.insert(box_of.begin() + static_cast<std::ptrdiff_t>(k + 1), box_of[k]);
+        }
+        continue;
       }
+      if (!bad.empty()) break;
+      // Limits per piece: stretch only the pieces that exceed them (and their neighbours a bit).
+      const double vl = std::max(cfg_.v_max, speed0), al = std::max(cfg_.a_max, start.acceleration_w.norm());
+      std::vector<double> scale(pcs.size(), 1.0);
+      bool over = false;
+      for (std::size_t k = 0; k < pcs.size(); ++k) {
+        double pv = 0.0, pa = 0.0;
+        for (double t = 0.0;; t += cfg_.check_dt_s) {
+          const double tt = std::min(t, pcs[k].duration_s);
+          pv = std::max(pv, pieceEval(pcs[k], tt, 1).norm());
+          pa = std::max(pa, pieceEval(pcs[k], tt, 2).norm());
+          if (tt >= pcs[k].duration_s) break;
+        }
+        const double r = std::max(pv / vl, std::sqrt(pa / al));
+        if (r > 1.0) {
+          over = true;
+          const double f = std::clamp(r * 1.05, 1.05, 1.6);
+          scale[k] = std::max(scale[k], f);
+          if (k > 0) scale[k - 1] = std::max(scale[k - 1], std::sqrt(f));
+          if (k + 1 < pcs.size()) scale[k + 1] = std::max(scale[k + 1], std::sqrt(f));
+        }
+      }
+      if (!over) { ok = true; break; }
+      for (std::size_t k = 0; k < T.size(); ++k) T[k] *= scale[k];
     }
-    if (!over) { ok = true; break; }
-    for (std::size_t k = 0; k < T.size(); ++k) T[k] *= scale[k];
+  };
+  refine(true);
+  if (!ok && cfg_.relax_corridor) {
+    const int rounds = it;
+    refine(false);
+    res.stats.corridor_relaxed = true;
+    it += rounds;
   }
   res.stats.refine_iterations = it + (ok ? 1 : 0);
   if (!ok)
     return fail(LocalFailure::kTrajectoryFailed,
                 "no trajectory inside the corridor within the limits (" + std::to_string(pcs.size()) + " pieces, " +
-                    std::to_string(boxes.size()) + " boxes)", res);
+                    std::to_string(boxes.size()) + " boxes, " + std::to_string(it) + " rounds, last: " +
+                    (left_corridor ? "left the corridor" : "over the limits") + ")", res);
 
   // Yaw: along the direction of travel, turning to the goal yaw near the end.
   std::vector<double> remaining(w.size(), 0.0);

@@ -87,6 +87,41 @@ TEST(LocalPlanner, FreeSpaceReachesGoalWithinLimits) {
   EXPECT_GT(d.vmax, 2.0);  // it actually moves briskly
 }
 
+TEST(LocalPlanner, RelaxedCorridorIsFlownOnlyWhenTheDenseCheckPasses) {
+  // Flying sideways at 4 m/s with a goal straight ahead and thin boxes (0.2 m growth): the
+  // turn cannot stay inside the corridor. Relaxed, the limits-only trajectory is flown when
+  // it passes the dense map check, and refused when it would reach a wall.
+  TestGrid g = openGrid();
+  LocalPlannerConfig cfg;
+  cfg.corridor_max_grow_m = 0.2;
+  PlanStart s;
+  s.position_w = Vec3(2, 5, 2);
+  s.velocity_w = Vec3(0, 4, 0);
+  const std::vector<Vec3> ref{s.position_w, Vec3(12, 5, 2)};
+  const auto strict = LocalPlanner(cfg).plan(s, ref, 0.0, g, 0);
+  EXPECT_FALSE(strict.success);
+  EXPECT_EQ(strict.stats.failure, LocalFailure::kTrajectoryFailed) << strict.stats.detail;
+  cfg.relax_corridor = true;
+  const auto relaxed = LocalPlanner(cfg).plan(s, ref, 0.0, g, 0);
+  ASSERT_TRUE(relaxed.success) << relaxed.stats.detail;
+  EXPECT_TRUE(relaxed.stats.corridor_relaxed);
+  const auto d = denseCheck(relaxed.trajectory, g);
+  EXPECT_FALSE(d.collision);
+  EXPECT_LE(d.vmax, 5.0 + 1e-3);
+  EXPECT_LE(d.amax, 5.0 + 1e-3);
+  double y_max = 0.0;
+  for (double t = 0; t <= relaxed.trajectory.duration(); t += 0.01) y_max = std::max(y_max, relaxed.trajectory.evaluateLocal(t).position.y());
+  EXPECT_GT(y_max, 5.0 + 0.2 + 0.5);  // well outside the boxes
+  // A wall the sideways overshoot reaches: refused (and the fallback never collides).
+  TestGrid walled = openGrid();
+  walled.addBox(Vec3(0, y_max - 0.5, -2), Vec3(15, y_max, 6));
+  walled.inflate(0.3);
+  const auto blocked = LocalPlanner(cfg).plan(s, ref, 0.0, walled, 0);
+  EXPECT_FALSE(blocked.success);
+  EXPECT_EQ(blocked.stats.failure, LocalFailure::kCollision) << blocked.stats.detail;
+  EXPECT_FALSE(denseCheck(blocked.trajectory, walled).collision);
+}
+
 TEST(LocalPlanner, GoalOutsideWindowProjectedAlongReference) {
   TestGrid g = openGrid();
   g.setWindow(Vec3(0, 0, 1), Vec3(5, 5, 3));
@@ -348,23 +383,36 @@ TEST(LocalPlanner, BadInputRejected) {
 // ---- SeenFloor and the flight envelope -------------------------------------------------
 
 namespace {
-// Reference: the definition, pose by pose, for the column holding (x, y).
-float referenceFloor(const std::vector<Vec3>& poses, const core::SeenFloorConfig& c, double x, double y) {
-  const double t = std::tan(-c.min_elevation_deg * M_PI / 180.0);
+// Reference: the definition, pose by pose, for the column holding (x, y): each pose's span
+// [lowest beam at the nearest point, min(highest beam there, range at the farthest point)],
+// widened to the body's [z - clearance, z + clearance] in the columns its disc touches,
+// merged as a union when it overlaps the column's span and replacing it when not.
+std::pair<float, float> referenceSpan(const std::vector<Vec3>& poses, const core::SeenFloorConfig& c, double x, double y) {
+  const double t = std::tan(-c.min_elevation_deg * M_PI / 180.0), up = std::tan(c.max_elevation_deg * M_PI / 180.0);
   const double lx = std::floor(x / c.column_m) * c.column_m, ly = std::floor(y / c.column_m) * c.column_m;
-  float best = std::numeric_limits<float>::infinity();
+  float lo = std::numeric_limits<float>::infinity(), hi = -std::numeric_limits<float>::infinity();
+  auto merge = [&](float a, float b) {
+    if (lo <= hi && a <= hi && b >= lo) {
+      lo = std::min(lo, a);
+      hi = std::max(hi, b);
+    } else {
+      lo = a;
+      hi = b;
+    }
+  };
   for (const Vec3& q : poses) {
     const double fx = std::max(std::abs(lx - q.x()), std::abs(lx + c.column_m - q.x()));
     const double fy = std::max(std::abs(ly - q.y()), std::abs(ly + c.column_m - q.y()));
-    if (fx * fx + fy * fy > c.range_m * c.range_m) continue;
     const double nx = std::clamp(q.x(), lx, lx + c.column_m) - q.x();
     const double ny = std::clamp(q.y(), ly, ly + c.column_m) - q.y();
-    best = std::min(best, static_cast<float>(q.z() - t * std::hypot(nx, ny)));
-    // The body's own column: free down to q.z - clearance_m.
-    if (c.clearance_m > 0.0 && std::floor(q.x() / c.column_m) * c.column_m == lx && std::floor(q.y() / c.column_m) * c.column_m == ly)
-      best = std::min(best, static_cast<float>(q.z() - c.clearance_m));
+    const double dn = std::hypot(nx, ny);
+    if (fx * fx + fy * fy <= c.range_m * c.range_m)
+      merge(static_cast<float>(q.z() - t * dn),
+            static_cast<float>(q.z() + std::min(up * dn, std::sqrt(c.range_m * c.range_m - fx * fx - fy * fy))));
+    // The columns the body's disc (radius clearance_m) touches.
+    if (c.clearance_m > 0.0 && dn <= c.clearance_m) merge(static_cast<float>(q.z() - c.clearance_m), static_cast<float>(q.z() + c.clearance_m));
   }
-  return best;
+  return {lo, hi};
 }
 }  // namespace
 
@@ -376,13 +424,16 @@ TEST(SeenFloor, ConeFloorPerColumnMatchesTheDefinition) {
   EXPECT_TRUE(std::isinf(f.floorAt(0.1, 0.1)));  // nothing swept yet
   f.addSensorPose(Vec3(0.2, 0.2, 2.5));
   EXPECT_FLOAT_EQ(f.floorAt(0.1, 0.3), 2.2f);                                  // own column: the body was there, radius 0.3
-  EXPECT_NEAR(f.floorAt(0.6, 0.3), 2.5 - t * 0.3, 1e-5);                       // the next column: the cone, 0.3 m away
+  EXPECT_FLOAT_EQ(f.floorAt(0.6, 0.3), 2.2f);                                  // the next column, 0.3 m away: the body's disc touches it
+  EXPECT_NEAR(f.floorAt(1.1, 0.3), 2.5 - t * 0.8, 1e-5);                       // beyond the disc: the cone, 0.8 m away
   EXPECT_NEAR(f.floorAt(10.25, 0.25), 2.5 - t * 9.8, 1e-5);                    // nearest point (10, 0.2)
   EXPECT_TRUE(std::isinf(f.floorAt(13.1, 0.25)));                              // partly beyond range
   EXPECT_TRUE(f.allows(Vec3(0.2, 0.2, 2.5)));                                  // hovering where the body is
   EXPECT_FALSE(f.allows(Vec3(0.2, 0.2, 2.49)));                                // no descent on the spot
-  EXPECT_TRUE(f.allows(Vec3(10.25, 0.25, 2.5 - t * 9.8 + 0.31)));              // clearance 0.3 above the floor
-  EXPECT_FALSE(f.allows(Vec3(10.25, 0.25, 2.5 - t * 9.8 + 0.29)));
+  // At (10.25, 0.25) the disc touches [9.5, 10) x [0, 0.5) too, the highest floor (nearest (9.5, 0.2)).
+  EXPECT_TRUE(f.allows(Vec3(10.25, 0.25, 2.5 - t * 9.3 + 0.31)));              // clearance 0.3 above every touched floor
+  EXPECT_FALSE(f.allows(Vec3(10.25, 0.25, 2.5 - t * 9.3 + 0.29)));
+  EXPECT_FALSE(f.allows(Vec3(12.85, 0.25, 2.0)));                              // its disc reaches a column beyond range
   EXPECT_FALSE(f.allows(Vec3(40, 0, 100)));                                    // never swept: nowhere allowed
   // Random poses across tile borders and negative coordinates against the reference.
   std::mt19937 rng(5);
@@ -395,12 +446,15 @@ TEST(SeenFloor, ConeFloorPerColumnMatchesTheDefinition) {
   int swept = 0;
   for (int i = 0; i < 4000; ++i) {
     const double x = xy(rng) * 1.3, y = xy(rng) * 1.3;
-    const float ref = referenceFloor(poses, c, x, y), got = f.floorAt(x, y);
-    if (std::isinf(ref)) {
+    const auto [ref_lo, ref_hi] = referenceSpan(poses, c, x, y);
+    const float got = f.floorAt(x, y), got_top = f.topAt(x, y);
+    if (std::isinf(ref_lo)) {
       EXPECT_TRUE(std::isinf(got)) << x << " " << y;
+      EXPECT_TRUE(std::isinf(got_top) && got_top < 0) << x << " " << y;
     } else {
       ++swept;
-      EXPECT_NEAR(got, ref, 1e-4) << x << " " << y;
+      EXPECT_NEAR(got, ref_lo, 1e-4) << x << " " << y;
+      EXPECT_NEAR(got_top, ref_hi, 1e-4) << x << " " << y;
     }
   }
   EXPECT_GT(swept, 1000);
@@ -410,9 +464,9 @@ TEST(SeenFloor, ConeFloorPerColumnMatchesTheDefinition) {
 TEST(SeenFloor, TheMapOccludesTheSweep) {
   // Open ground (z in [0, 0.1]) and a sensor at 0.93 m: the -7 deg beam meets the ground
   // 6.8 m out; beyond, the bare cone claims space under the ground (-0.58 m at 12.3 m),
-  // the occluded sweep the ground's top. A box 0.6 m high at x in [6, 6.5]: behind it the
-  // beams pass over its top. A pillar taller than the sensor at y = 5: nothing behind it
-  // is claimed.
+  // the occluded sweep a cell over the ground's top. A box 0.6 m high at x in [6, 6.5]:
+  // behind it the beams pass a cell over its top. A pillar taller than the sensor at y = 5:
+  // nothing behind it is claimed.
   TestGrid g(Vec3(-20, -20, 0), Vec3(20, 20, 4), 0.1);
   g.addBox(Vec3(-20, -20, 0.0), Vec3(20, 20, 0.05));
   core::SeenFloorConfig c;
@@ -421,17 +475,17 @@ TEST(SeenFloor, TheMapOccludesTheSweep) {
   cone.addSensorPose(q);
   occ.addSensorPose(q, &g);
   EXPECT_NEAR(cone.floorAt(-12.2, 0.25), 0.93 - std::tan(7.0 * M_PI / 180.0) * 12.05, 1e-3);  // nearest point (-12, 0.05)
-  EXPECT_NEAR(occ.floorAt(-12.2, 0.25), 0.1, 0.02);  // the ground's top, not below it
+  EXPECT_NEAR(occ.floorAt(-12.2, 0.25), 0.2, 0.02);  // a cell over the ground's top, not below it
   EXPECT_NEAR(occ.floorAt(-3.2, 0.25), cone.floorAt(-3.2, 0.25), 0.02);  // before the ground blocks: the cone
   EXPECT_NEAR(occ.floorAt(0.1, 0.1), 0.63, 1e-5);  // the body's own column
   g.addBox(Vec3(6.0, -2, 0.0), Vec3(6.45, 2, 0.55));
   g.addBox(Vec3(-0.25, 5.0, 0.0), Vec3(0.25, 5.45, 3.0));
   core::SeenFloor occ2(c);
   occ2.addSensorPose(q, &g);
-  // Behind the box at 10 m: over its top (0.6 m at 6.45 m): 0.93 - 0.33 * 10 / 6.5 = 0.42 m.
+  // Behind the box at 10 m: a cell over its top (0.7 m at 6.45 m): 0.93 - 0.23 * 10 / 6.5 = 0.58 m.
   const float behind = occ2.floorAt(10.2, 0.2);
-  EXPECT_GT(behind, 0.38f);
-  EXPECT_LT(behind, 0.5f);
+  EXPECT_GT(behind, 0.52f);
+  EXPECT_LT(behind, 0.62f);
   EXPECT_TRUE(std::isinf(occ2.floorAt(0.1, 9.2)));  // behind the pillar
   EXPECT_TRUE(std::isfinite(cone.floorAt(0.1, 9.2)));
   EXPECT_TRUE(std::isfinite(occ2.floorAt(-0.1, -9.2)));  // the other side is open
@@ -454,6 +508,50 @@ TEST(SeenFloor, TheMapOccludesTheSweep) {
   EXPECT_GT(compared, 1500);
   c.azimuth_rays = 4;
   EXPECT_THROW(core::SeenFloor{c}, std::invalid_argument);
+}
+
+TEST(SeenFloor, TheBodyMustNotReachIntoAWallsColumn) {
+  // Campus seed 1, 31.7 s: the robot descended beside a building, its centre's column swept
+  // to the ground, the wall's column (0.3 m away) never swept below the roof; the body hit
+  // the wall. A wall taller than the sensor from x = 3.15: the ray ends at its face, so its
+  // column [3.0, 3.5) is never claimed, while the column [2.5, 3.0) beside it is the cone.
+  TestGrid g(Vec3(-10, -10, 0), Vec3(10, 10, 4), 0.1);
+  g.addBox(Vec3(-10, -10, 0.0), Vec3(10, 10, 0.05));
+  g.addBox(Vec3(3.15, -5, 0.0), Vec3(4.0, 5, 3.5));
+  core::SeenFloor f{core::SeenFloorConfig{}};
+  f.addSensorPose(Vec3(0.2, 0.2, 2.5), &g);
+  ASSERT_TRUE(std::isinf(f.floorAt(3.2, 0.25)));
+  ASSERT_LT(f.floorAt(2.9, 0.25), 2.25f);
+  EXPECT_FALSE(f.allows(Vec3(2.9, 0.25, 2.6)));  // its column allows it, but the body reaches x = 3.2: into the wall
+  EXPECT_TRUE(f.allows(Vec3(2.69, 0.25, 2.6)));  // the disc ends before the wall's column
+  EXPECT_FALSE(f.allows(Vec3(2.69, 0.25, 2.5)));  // ... and 0.3 above the touched floors
+}
+
+TEST(SeenFloor, AClaimHoldsOnlyUpToTheHighestBeam) {
+  // Campus seed 1, 330 s: a pose at 1.1 m under a tree crown claimed the crown's columns down
+  // to 0.75 m; at 8 m those columns had never been in view (the highest beam, +52 deg, reaches
+  // 4.8 m 2.9 m away) and the robot descended onto the crown's shoulder at 8.1 m.
+  core::SeenFloor f{core::SeenFloorConfig{}};
+  f.addSensorPose(Vec3(0.1, 0.1, 1.0));
+  const double up = std::tan(52.0 * M_PI / 180.0);
+  EXPECT_NEAR(f.topAt(3.2, 0.2), 1.0 + up * 2.9, 1e-5);  // nearest point (3, 0.1)
+  EXPECT_TRUE(f.allows(Vec3(3.25, 0.25, 3.0)));
+  EXPECT_FALSE(f.allows(Vec3(3.25, 0.25, 8.3)));  // above the span: never in view
+  EXPECT_TRUE(f.allows(Vec3(0.1, 0.1, 1.55)));    // on the spot: up to the body's top
+  EXPECT_FALSE(f.allows(Vec3(0.1, 0.1, 1.65)));
+  // A pose at 9 m: its span over those columns lies above the first: it replaces it.
+  f.addSensorPose(Vec3(0.1, 0.1, 9.0));
+  EXPECT_NEAR(f.floorAt(3.2, 0.2), 9.0 - std::tan(7.0 * M_PI / 180.0) * 2.9, 1e-5);
+  EXPECT_FALSE(f.allows(Vec3(3.25, 0.25, 3.0)));
+  EXPECT_FALSE(f.allows(Vec3(3.25, 0.25, 8.3)));
+  EXPECT_TRUE(f.allows(Vec3(3.25, 0.25, 9.2)));
+  // A pose in between whose span overlaps: the union.
+  f.addSensorPose(Vec3(0.1, 0.1, 5.0));
+  EXPECT_NEAR(f.floorAt(3.2, 0.2), 5.0 - std::tan(7.0 * M_PI / 180.0) * 2.9, 1e-5);
+  EXPECT_NEAR(f.topAt(3.2, 0.2), 9.0 + up * 2.9, 1e-5);
+  core::SeenFloorConfig bad;
+  bad.max_elevation_deg = 0.0;
+  EXPECT_THROW(core::SeenFloor{bad}, std::invalid_argument);
 }
 
 TEST(SeenFloor, ForgetsTheColumnsTheMapWindowLeft) {
@@ -506,8 +604,9 @@ TEST(FlightEnvelopeQuery, SpaceBelowTheSeenFloorIsInflatedButVisible) {
   const core::FlightEnvelopeQuery env(g, -1e4, 1e4, &f);
   EXPECT_FALSE(env.isInflated(Vec3(0, 0, 2.5)));
   EXPECT_TRUE(env.isInflated(Vec3(1, 0, 1.5)));    // 1 m under the robot: never in the FoV
-  EXPECT_FALSE(env.isInflated(Vec3(10, 0, 1.6)));  // 10 m away the cone reaches 1.27 m: 1.6 is 0.33 above
-  EXPECT_TRUE(env.isInflated(Vec3(10, 0, 1.5)));   // 0.23 above: the body's bottom in unswept space
+  // 10 m away the body's disc touches the column [9.5, 10), the cone 1.33 m there.
+  EXPECT_FALSE(env.isInflated(Vec3(10, 0, 1.65)));  // 0.32 above
+  EXPECT_TRUE(env.isInflated(Vec3(10, 0, 1.6)));    // 0.27 above: the body's bottom in unswept space
   EXPECT_FALSE(env.isOccupied(Vec3(1, 0, 1.5)));
   EXPECT_TRUE(env.lineFree(Vec3(0, 0, 2.5), Vec3(1, 0, 1.5), false));
   EXPECT_FALSE(env.lineFree(Vec3(0, 0, 2.5), Vec3(1, 0, 1.5), true));

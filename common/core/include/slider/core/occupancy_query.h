@@ -28,8 +28,8 @@ class OccupancyQuery {
 };
 
 // The flight envelope over another map, for the robot centre: space below min_z_m or above
-// max_z_m (a geofence in height) and, when a SeenFloor is given, space more than its
-// tolerance below the lowest height the LiDAR's FoV has swept in that column count as
+// max_z_m (a geofence in height) and, when a SeenFloor is given, points whose body bottom
+// lies outside the span the LiDAR's FoV has swept in the columns the body touches count as
 // inflated obstacle, so every planner query (guide path, corridor, dense trajectory check,
 // inflated line of sight) keeps the robot inside both. Raw occupancy and raw line of sight
 // (visibility) are the base map's. Why: the LiDAR's vertical FoV (-7 deg) leaves the cone

@@ -1,5 +1,6 @@
 #pragma once
-// SeenFloor: per map column, the lowest height the LiDAR's beams have reached so far.
+// SeenFloor: per map column, the span of heights the LiDAR's beams have swept: from the
+// lowest beam that passed over it up to the highest.
 //
 // The sliding map has two states (occupied / unknown) and unknown is free, so a trajectory
 // may descend into space no ray ever crossed. With a MID360-like LiDAR (vertical FoV
@@ -9,20 +10,31 @@
 // lowest height a beam of some sensor pose q passed over it: without a map, the cone
 // q.z - tan(-min_elevation) * (horizontal distance) within range_m; with the map as occluder
 // (addSensorPose(q, &map), the default in the planner), azimuth_rays rays per pose march
-// outward and every occupied cell below the sensor raises the lowest beam that passes it
-// (the ground, a bush, a log: beyond them the floor is their top, not the cone), an occupied
+// outward and every occupied cell below the sensor raises the lowest beam to pass one cell
+// over it (the ground, a bush, a log, a roof: beyond them the floor is their top plus a cell,
+// not the cone; the cell is the inflation's: campus seed 1, 521 s, the body's bottom sank
+// 0.02 m into a roof whose cells the map held only here and there), an occupied
 // cell at the sensor's height ends the ray (nothing behind a trunk is claimed), and a column
-// crossed by any ended ray is not claimed by that pose at all. A robot centre less than
-// clearance_m above its column's floor (the robot radius: the body's bottom stays in swept
-// space) is in space never swept (FlightEnvelopeQuery treats it as obstacle).
+// crossed by any ended ray is not claimed by that pose at all. A robot whose bottom (centre
+// - clearance_m, the robot radius) lies outside the span of any column its horizontal disc
+// of that radius touches reaches into space never swept
+// (FlightEnvelopeQuery treats it as obstacle): the body must not reach into a wall's column
+// below the wall's top (campus seed 1, 31.7 s: the centre's column was swept to the ground,
+// the wall 0.3 m beside it never below the roof).
 //
 // Conservative per column: the claim is the highest beam height over the column (the cone:
 // its nearest point to q) and a column counts only when all of it lies within range_m.
+// A pose's claim is a span, [lowest beam, highest beam (max_elevation_deg)] over the column:
+// the floor swept from a pose under a tree crown does not hold at the crown's height (campus
+// seed 1, 330 s: a claim from 1.1 m let the robot descend onto a crown's shoulder at 8.1 m).
+// The robot's bottom must lie inside the span; above the bottom, unknown is free (the upward
+// beams are not occluded by the map, and the space over the body is assumed free as before).
 // Obstacles the map does not hold do not occlude (a branch hit once, hits_to_occupy 2).
 // Tiles of 16 x 16 columns in a hash. The floor must only claim what the map still knows:
 // the sliding map forgets the cells that leave its window, so forgetOutside(window) forgets
 // those columns too (else a robot back in an area swept minutes ago would descend into
-// space whose obstacles the map no longer holds). Inside the window a floor only goes down.
+// space whose obstacles the map no longer holds). Inside the window a span only widens,
+// except when a pose's span does not overlap it (then the pose's replaces it).
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -42,6 +54,7 @@ struct SeenFloorConfig {
   double column_m = 0.5;           // (0.05, 5]: column edge
   double range_m = 13.0;           // (0, 100]: sensor range
   double min_elevation_deg = -7.0; // [-89, 0]: lowest beam of the sensor
+  double max_elevation_deg = 52.0; // (0, 89]: highest beam of the sensor (the span's top; 89: unlimited in practice)
   double clearance_m = 0.3;        // [-10, 10]: how far above the floor the robot centre must stay (< 0: below)
   int azimuth_rays = 720;          // [8, 7200]: rays per pose of the occluded sweep (0.5 deg: 0.11 m apart at 13 m)
   void validate() const;           // throws std::invalid_argument naming the field
@@ -57,18 +70,29 @@ class SeenFloor {
   void addSensorPose(const Vec3& sensor_w, const OccupancyQuery* occluders = nullptr);
   // Forgets every column not entirely inside the xy extent of box_w (e.g. the map window).
   void forgetOutside(const Aabb& box_w);
-  // Lowest swept height in the column holding (x, y); +infinity if never swept.
-  [[nodiscard]] float floorAt(double x, double y) const;
-  // True when a robot centre at p_w is at least clearance_m above its column's floor.
-  [[nodiscard]] bool allows(const Vec3& p_w) const {
-    return p_w.z() - cfg_.clearance_m >= static_cast<double>(floorAt(p_w.x(), p_w.y()));
-  }
+  // The swept span of the column holding (x, y): its floor (+infinity if never swept) and
+  // its top (-infinity if never swept).
+  [[nodiscard]] float floorAt(double x, double y) const { return spanAt(x, y).lo; }
+  [[nodiscard]] float topAt(double x, double y) const { return spanAt(x, y).hi; }
+  // True when the body's bottom (p_w.z - clearance_m) lies inside the swept span of every
+  // column the body's horizontal disc (radius clearance_m) touches: beside a wall the body
+  // reaches into the wall's column, which no beam crossed below the roof.
+  [[nodiscard]] bool allows(const Vec3& p_w) const;
   [[nodiscard]] const SeenFloorConfig& config() const { return cfg_; }
   [[nodiscard]] std::size_t tiles() const { return tiles_.size(); }
   [[nodiscard]] std::size_t bytes() const;
 
  private:
-  using Tile = std::array<float, kTile * kTile>;
+  // One swept height interval per column: [lo, hi], empty when lo > hi.
+  struct Span {
+    float lo = std::numeric_limits<float>::infinity();
+    float hi = -std::numeric_limits<float>::infinity();
+  };
+  using Tile = std::array<Span, kTile * kTile>;
+  [[nodiscard]] Span spanAt(double x, double y) const;
+  // Merges a pose's span into a column: the union when they overlap, else the pose's (it
+  // holds the pose's height; a single interval cannot keep both).
+  static void merge(Span& s, float lo, float hi);
   [[nodiscard]] static std::int64_t tileKey(std::int64_t tx, std::int64_t ty) {
     return (tx << 32) ^ (ty & 0xffffffffLL);
   }
@@ -76,19 +100,27 @@ class SeenFloor {
   [[nodiscard]] static std::int64_t tileOf(std::int64_t c) { return c >= 0 ? c / kTile : -((-c + kTile - 1) / kTile); }
   // True when all of column (cx, cy) lies within range_m of q (horizontally).
   [[nodiscard]] bool withinRange(std::int64_t cx, std::int64_t cy, const Vec3& q) const;
-  // The floor of column (cx, cy), its tile created (all +infinity) when new.
-  float& slot(std::int64_t cx, std::int64_t cy);
+  // The span of column (cx, cy), its tile created (all empty) when new.
+  Span& slot(std::int64_t cx, std::int64_t cy);
+  // The top of the span a pose at q sweeps over column (cx, cy): its highest beam at the
+  // column's nearest point, capped by the range at its farthest (conservative over the column).
+  [[nodiscard]] float spanTop(std::int64_t cx, std::int64_t cy, const Vec3& q) const;
   [[nodiscard]] std::int64_t column(double v) const { return static_cast<std::int64_t>(std::floor(v / cfg_.column_m)); }
 
   void sweepCone(const Vec3& q);
   void sweepOccluded(const Vec3& q, const OccupancyQuery& occ);
-  void lowerBodyColumn(const Vec3& q);
+  void lowerBodyColumns(const Vec3& q);
+  // Calls f(cx, cy) for every column the body disc at p_w touches (radius max(clearance_m, 0);
+  // its own column always); stops early when f returns false, and returns false then.
+  template <class F>
+  bool forEachBodyColumn(const Vec3& p_w, F&& f) const;
 
   SeenFloorConfig cfg_;
-  double slope_ = 0.0;  // tan(-min_elevation)
+  double slope_ = 0.0;     // tan(-min_elevation)
+  double slope_up_ = 0.0;  // tan(max_elevation)
   // Scratch of the occluded sweep: per column of the pose's square, the claim and whether an
   // ended ray crossed it.
-  std::vector<float> claim_;
+  std::vector<float> claim_;  // the span's floor
   std::vector<std::uint8_t> shadow_;
   std::unordered_map<std::int64_t, Tile> tiles_;
   // Last tile looked up (queries come in runs along a trajectory).

@@ -33,6 +33,9 @@ struct LocalPlannerConfig {
   double corridor_max_grow_m = 2.0;  // box growth beyond its seed per side (m), (0, 20]
   int max_refine_iterations = 30;    // corridor / limit refinement rounds, [1, 100]
   double corridor_slowdown = 1.2;    // a piece leaving its box is split and its time scaled by this, [1, 2]
+  // true: when no trajectory inside the corridor is found within the limits, the unsplit
+  // waypoints are refined for the limits only and the dense map check decides.
+  bool relax_corridor = false;
   double check_dt_s = 0.01;          // dense check step (s), (0, 0.1]
   double yaw_view_dist_m = 3.0;      // within this remaining distance yaw turns to the goal yaw (m), [0, 100]
   // true: while escaping from an inflated start the trajectory may not go deeper into the
@@ -80,6 +83,7 @@ struct LocalPlanStats {
   bool guide_reached_goal = false;   // false: partial guide path to the closest reachable cell
   int corridor_boxes = 0;
   int refine_iterations = 0;
+  bool corridor_relaxed = false;     // no trajectory inside the corridor: one within the limits, checked densely
   int pieces = 0;
   double max_speed = 0.0, max_accel = 0.0, max_yaw_rate = 0.0;   // of the returned trajectory
   LocalFailure failure = LocalFailure::kNone;
