@@ -64,7 +64,7 @@ void SeenFloor::addSensorPose(const Vec3& q, const OccupancyQuery* occluders) {
   last_tile_ = nullptr;
   if (occluders != nullptr) sweepOccluded(q, *occluders);
   else sweepCone(q);
-  lowerBodyColumns(q);
+  addBody(q);
 }
 
 void SeenFloor::sweepCone(const Vec3& q) {
@@ -159,7 +159,10 @@ bool SeenFloor::allows(const Vec3& p) const {
   });
 }
 
-void SeenFloor::lowerBodyColumns(const Vec3& q) {
+void SeenFloor::addBody(const Vec3& q) {
+  if (!allFinite(q)) throw std::invalid_argument("SeenFloor::addBody: body position is not finite");
+  last_key_ = std::numeric_limits<std::int64_t>::min();
+  last_tile_ = nullptr;
   // The robot body was at q, so the columns its disc touches are free from q.z - clearance_m
   // to q.z + clearance_m: hovering, turning on the spot and the start pose are allowed (a
   // descent there, or a step towards an unswept column, is not; a climb is, to the body's top).

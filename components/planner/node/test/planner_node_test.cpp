@@ -69,7 +69,7 @@ TEST(PlannerNode, HomeSurvivesARestartAndReturnHomeFliesThere) {
 
   Process second = spawnPlanner(dir, domain, home, "second.log");
   auto& traj = bus.collect<msg::topics::PlanningTrajectory>();
-  feed(bus, Vec3(6.0, 2.0, 1.5), 10);
+  feed(bus, Vec3(6.0, 2.0, 1.5), 70);  // 1.4 s: the seen floor sweeps a pose 1 s late (sweep_delay_s)
   auto& cmd_w = bus.writer<msg::topics::MissionCommands>();
   ASSERT_TRUE(bus.spinUntil([&] { return cmd_w.matchedReaders() > 0; }, 10s));
   traj.clear();

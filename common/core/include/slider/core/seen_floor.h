@@ -68,6 +68,11 @@ class SeenFloor {
   // Sweeps the beams of a sensor at sensor_w; occluders (may be null: the bare cone) are the
   // map's occupied cells. Throws std::invalid_argument when not finite.
   void addSensorPose(const Vec3& sensor_w, const OccupancyQuery* occluders = nullptr);
+  // The body was at body_w: the columns its disc touches are swept from body_w.z -
+  // clearance_m to body_w.z + clearance_m (addSensorPose does this for its pose too). For a
+  // caller that sweeps poses late (after the map has taken in their scans). Throws
+  // std::invalid_argument when not finite.
+  void addBody(const Vec3& body_w);
   // Forgets every column not entirely inside the xy extent of box_w (e.g. the map window).
   void forgetOutside(const Aabb& box_w);
   // The swept span of the column holding (x, y): its floor (+infinity if never swept) and
@@ -109,7 +114,6 @@ class SeenFloor {
 
   void sweepCone(const Vec3& q);
   void sweepOccluded(const Vec3& q, const OccupancyQuery& occ);
-  void lowerBodyColumns(const Vec3& q);
   // Calls f(cx, cy) for every column the body disc at p_w touches (radius max(clearance_m, 0);
   // its own column always); stops early when f returns false, and returns false then.
   template <class F>
