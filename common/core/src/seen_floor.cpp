@@ -172,13 +172,12 @@ void SeenFloor::addBody(const Vec3& q) {
   if (static_cast<double>(own_f) > own) own_f = std::nextafter(own_f, -std::numeric_limits<float>::infinity());
   if (static_cast<double>(top_f) < top) top_f = std::nextafter(top_f, std::numeric_limits<float>::infinity());
   // slot() is not const; the disc's columns are collected first.
-  std::array<std::pair<std::int64_t, std::int64_t>, 64> cols{};
-  std::size_t n = 0;
+  std::vector<std::pair<std::int64_t, std::int64_t>> cols;
   forEachBodyColumn(q, [&](std::int64_t cx, std::int64_t cy) {
-    if (n < cols.size()) cols[n++] = {cx, cy};
-    return n < cols.size();
+    cols.emplace_back(cx, cy);
+    return true;
   });
-  for (std::size_t i = 0; i < n; ++i) merge(slot(cols[i].first, cols[i].second), own_f, top_f);  // rounded outward: allows(q) holds exactly
+  for (const auto& [cx, cy] : cols) merge(slot(cx, cy), own_f, top_f);  // rounded outward: allows(q) holds exactly
 }
 
 void SeenFloor::forgetOutside(const Aabb& box_w) {
