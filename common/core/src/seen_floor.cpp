@@ -60,8 +60,7 @@ void SeenFloor::merge(Span& s, float lo, float hi) {
 
 void SeenFloor::addSensorPose(const Vec3& q, const OccupancyQuery* occluders) {
   if (!allFinite(q)) throw std::invalid_argument("SeenFloor::addSensorPose: sensor position is not finite");
-  last_key_ = std::numeric_limits<std::int64_t>::min();
-  last_tile_ = nullptr;
+  invalidateCaches();
   if (occluders != nullptr) sweepOccluded(q, *occluders);
   else sweepCone(q);
   addBody(q);
@@ -150,19 +149,49 @@ bool SeenFloor::forEachBodyColumn(const Vec3& p, F&& f) const {
   return true;
 }
 
+void SeenFloor::invalidateCaches() {
+  last_key_ = std::numeric_limits<std::int64_t>::min();
+  last_tile_ = nullptr;
+  last_disc_valid_ = false;
+}
+
 bool SeenFloor::allows(const Vec3& p) const {
   const double bottom = p.z() - cfg_.clearance_m;
-  const double c = cfg_.column_m;
-  return forEachBodyColumn(p, [&](std::int64_t cx, std::int64_t cy) {
-    const Span s = spanAt((static_cast<double>(cx) + 0.5) * c, (static_cast<double>(cy) + 0.5) * c);
-    return bottom >= static_cast<double>(s.lo) && bottom <= static_cast<double>(s.hi);
+  const double rad = std::max(cfg_.clearance_m, 0.0), c = cfg_.column_m;
+  auto spanOf = [&](std::int64_t cx, std::int64_t cy) {
+    return spanAt((static_cast<double>(cx) + 0.5) * c, (static_cast<double>(cy) + 0.5) * c);
+  };
+  DiscKey key{column(p.x() - rad), column(p.y() - rad), column(p.x() + rad), column(p.y() + rad), 0};
+  const std::int64_t nx = key.x1 - key.x0 + 1, ny = key.y1 - key.y0 + 1;
+  if (nx * ny > 64) {  // a disc over many columns: no cache
+    return forEachBodyColumn(p, [&](std::int64_t cx, std::int64_t cy) {
+      const Span s = spanOf(cx, cy);
+      return bottom >= static_cast<double>(s.lo) && bottom <= static_cast<double>(s.hi);
+    });
+  }
+  forEachBodyColumn(p, [&](std::int64_t cx, std::int64_t cy) {
+    key.mask |= std::uint64_t{1} << static_cast<unsigned>((cy - key.y0) * nx + (cx - key.x0));
+    return true;
   });
+  if (!last_disc_valid_ || !(key == last_disc_)) {
+    Span all{-std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
+    for (std::int64_t j = 0; j < ny; ++j)
+      for (std::int64_t i = 0; i < nx; ++i) {
+        if (!(key.mask >> static_cast<unsigned>(j * nx + i) & 1U)) continue;
+        const Span s = spanOf(key.x0 + i, key.y0 + j);
+        all.lo = std::max(all.lo, s.lo);
+        all.hi = std::min(all.hi, s.hi);
+      }
+    last_disc_ = key;
+    last_disc_span_ = all;
+    last_disc_valid_ = true;
+  }
+  return bottom >= static_cast<double>(last_disc_span_.lo) && bottom <= static_cast<double>(last_disc_span_.hi);
 }
 
 void SeenFloor::addBody(const Vec3& q) {
   if (!allFinite(q)) throw std::invalid_argument("SeenFloor::addBody: body position is not finite");
-  last_key_ = std::numeric_limits<std::int64_t>::min();
-  last_tile_ = nullptr;
+  invalidateCaches();
   // The robot body was at q, so the columns its disc touches are free from q.z - clearance_m
   // to q.z + clearance_m: hovering, turning on the spot and the start pose are allowed (a
   // descent there, or a step towards an unswept column, is not; a climb is, to the body's top).
@@ -181,8 +210,7 @@ void SeenFloor::addBody(const Vec3& q) {
 }
 
 void SeenFloor::forgetOutside(const Aabb& box_w) {
-  last_key_ = std::numeric_limits<std::int64_t>::min();
-  last_tile_ = nullptr;
+  invalidateCaches();
   if (box_w.empty()) {
     tiles_.clear();
     return;

@@ -2,7 +2,7 @@
 // 10 / 50 / 150 viewpoint clusters, local planning time per replan on random cluttered maps.
 // Writes <out>/planner_bench.json and prints it.
 //
-//   planner_bench [--out DIR] [--replay DIR [--max-replans N]]
+//   planner_bench [--out DIR] [--replay DIR [--max-replans N] [--no-seen-floor]]
 //
 // --replay DIR: recorded situations of a simulator flight (slider_record, see
 // scripts/record_flights.sh) instead of the synthetic ones. The viewpoint clusters and the
@@ -14,12 +14,17 @@
 // Planner::selectGoal, local planning = Planner::planSelected, timed separately in thread CPU
 // time, exactly the two stages the planner node times. The trajectory being flown passed to
 // the next replan is the bench's own previous one (the start state follows the recorded
-// odometry when the robot is farther than replan_deviation_m from it).
+// odometry when the robot is farther than replan_deviation_m from it). As in the node the
+// planner sees the grid through the flight envelope: the seen floor (config defaults: the
+// occluded sweep of every recorded pose 0.1 s apart, 1 s late, the body at once; swept
+// untimed) and, in campus and garage, the scenarios' flight band (0.5 m up); --no-seen-floor
+// plans on the bare grid.
 #include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <ctime>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -31,6 +36,8 @@
 #include <vector>
 
 #include "flight_replay.h"
+#include "slider/core/occupancy_query.h"
+#include "slider/core/seen_floor.h"
 #include "slider/planner/atsp.h"
 #include "slider/planner/planner.h"
 #include "slider/topology/topology_core.h"
@@ -120,7 +127,9 @@ nlohmann::json benchAtsp() {
       ms.push_back(msSince(t0));
       if (res.order.size() != static_cast<std::size_t>(n)) std::cerr << "bad tour\n";
     }
-    out["n" + std::to_string(n)] = {{"wall", summary(ms)}, {"cpu", summary(cpu)}};
+    std::string key = "n";  // not "n" + to_string(n): GCC 12 warns (-Wrestrict, a false positive) once inlined into main
+    key += std::to_string(n);
+    out[key] = {{"wall", summary(ms)}, {"cpu", summary(cpu)}};
   }
   return out;
 }
@@ -244,7 +253,7 @@ nlohmann::json benchLocal() {
 }
 
 
-nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans) {
+nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bool seen_floor) {
   const auto files = bench::FlightFiles::fromDir(dir);
   const viewpoint::DeltaRecording rec = viewpoint::loadRecording(files.clusters);
   bench::MapOdomFeed feed(files.map_odom);
@@ -263,6 +272,10 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans) {
   core::ViewpointClusterSet set;
   const core::TimeNs period = core::fromSec(0.1), topo_period = core::fromSec(0.2);
   if (rec.steps.empty()) throw std::runtime_error(files.clusters + ": no steps");
+  core::SeenFloor floor{core::SeenFloorConfig{}};
+  const double band_min = files.world == "forest" ? -1e4 : 0.5, band_max = files.world == "campus" ? 25.0 : 1e4;
+  const core::FlightEnvelopeQuery envelope(grid, band_min, band_max, seen_floor ? &floor : nullptr);
+  std::deque<std::pair<core::TimeNs, Vec3>> pending;  // poses waiting sweep_delay_s (1 s)
   core::TimeNs t = rec.steps.front().delta.stamp_ns;
   const core::TimeNs t_end = rec.steps.back().delta.stamp_ns;
   core::TimeNs last_topo = t - topo_period;
@@ -309,13 +322,21 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans) {
         graph_version = topo.version();
       }
     }
+    if (seen_floor && feed.lastOdom()) {
+      pending.emplace_back(t, feed.lastOdom()->pose_w.position);
+      while (!pending.empty() && pending.front().first <= t - core::fromSec(1.0)) {
+        floor.addSensorPose(pending.front().second, &grid);
+        pending.pop_front();
+      }
+      floor.addBody(feed.lastOdom()->pose_w.position);
+    }
     if (feed.lastOdom() && !set.clusters.empty()) {
       PlannerInput in;
       in.now_ns = t;
       in.odometry = *feed.lastOdom();
       in.clusters = &set;
       in.paths = paths.get();
-      in.map = &grid;
+      in.map = &envelope;
       in.current = have_traj ? &cur : nullptr;
       auto w0 = Clock::now();
       double c0 = cpuMs();
@@ -349,9 +370,9 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans) {
         ++failure_details[key];
       }
       // The returned trajectory checked on the grid it was planned on (what the node would publish).
-      const bool inflated_start = grid.isInflated(in.odometry.pose_w.position);
+      const bool inflated_start = envelope.isInflated(in.odometry.pose_w.position);
       start_inflated += inflated_start ? 1 : 0;
-      if (!out.trajectory.pieces.empty() && !planner.localPlanner().check(out.trajectory, grid).collision_free) {
+      if (!out.trajectory.pieces.empty() && !planner.localPlanner().check(out.trajectory, envelope).collision_free) {
         ++colliding;
         colliding_braking += out.braking ? 1 : 0;
         colliding_start_inflated += inflated_start ? 1 : 0;
@@ -406,13 +427,15 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans) {
 int main(int argc, char** argv) {
   std::string out_dir = "bench_results", replay;
   std::size_t max_replans = 1'000'000;
+  bool seen_floor = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) out_dir = argv[++i];
     else if (a.rfind("--out=", 0) == 0) out_dir = a.substr(6);
     else if (a == "--replay" && i + 1 < argc) replay = argv[++i];
     else if (a == "--max-replans" && i + 1 < argc) max_replans = std::stoul(argv[++i]);
-    else { std::cerr << "usage: planner_bench [--out DIR] [--replay DIR [--max-replans N]]\n"; return 2; }
+    else if (a == "--no-seen-floor") seen_floor = false;
+    else { std::cerr << "usage: planner_bench [--out DIR] [--replay DIR [--max-replans N] [--no-seen-floor]]\n"; return 2; }
   }
   try {
     nlohmann::json j;
@@ -421,7 +444,8 @@ int main(int argc, char** argv) {
       j["note"] = "Sel. = Planner::selectGoal, local = Planner::planSelected per replan (0.1 s of recorded time), thread CPU ms (wall: the same in wall time)";
       j["paper_sel_s"] = {{"forest", 0.014}, {"garage", 0.010}, {"campus", 0.009}};
       const auto files = bench::FlightFiles::fromDir(replay);
-      j["worlds"][files.world] = benchRecorded(replay, max_replans);
+      j["worlds"][files.world] = benchRecorded(replay, max_replans, seen_floor);
+      j["worlds"][files.world]["seen_floor"] = seen_floor;
     } else {
       j["atsp"] = benchAtsp();
       for (int n : {10, 50, 150}) {

@@ -130,6 +130,18 @@ class SeenFloor {
   // Last tile looked up (queries come in runs along a trajectory).
   mutable std::int64_t last_key_ = std::numeric_limits<std::int64_t>::min();
   mutable const Tile* last_tile_ = nullptr;
+  // Last body-disc query: the touched columns (their range and which of them the disc
+  // reaches) and the intersection of their spans. Queries come in runs from the same spot
+  // (a box's cells, a segment's samples): the disc's columns are looked up once per run.
+  struct DiscKey {
+    std::int64_t x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+    std::uint64_t mask = 0;
+    bool operator==(const DiscKey&) const = default;
+  };
+  mutable DiscKey last_disc_;
+  mutable Span last_disc_span_;
+  mutable bool last_disc_valid_ = false;
+  void invalidateCaches();
 };
 
 }  // namespace slider::core
