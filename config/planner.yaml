@@ -18,7 +18,7 @@ planner:
     max_elevation_deg: 52.0     # deg, (0, 89]: the LiDAR's highest beam (sim.lidar.fov_max_deg): a claim holds up to it
     clearance_m: 0.3            # m, [-10, 10]: the robot centre stays this far above the floor of every column its disc of this radius touches (the robot radius: its bottom in swept space, and not into a wall's column)
     sweep_period_s: 0.1         # s, [0, 10]: odometry poses swept at most this often (the scan period)
-    sweep_delay_s: 1.0          # s, [0, 10]: a pose's beams are swept this late (the body at once), when the map holds what its scan hit (campus seed 1, 89 s: swept at once, the claims went under a roof first seen that instant)
+    sweep_delay_s: 1.0          # s, [0, 10]: a pose's beams are swept this late (SeenFloor::addPose) (the body at once), when the map holds what its scan hit (campus seed 1, 89 s: swept at once, the claims went under a roof first seen that instant)
     occluded_by_map: true       # the map's occupied cells occlude the sweep (ground, bushes, trunks); false: the bare cone
     azimuth_rays: 720           # [8, 7200]: rays per swept pose (0.5 deg)
     forget_outside_window: false  # true: forget the columns outside the map window. The occluded floor's claims already hold the tops of the obstacles the beams passed, so they are kept (forest seed 1 with it on and the old cone floor: 49 goals abandoned, session 6)

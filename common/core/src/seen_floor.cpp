@@ -16,6 +16,7 @@ void SeenFloorConfig::validate() const {
   if (!(max_elevation_deg > 0.0 && max_elevation_deg <= 89.0)) bad("max_elevation_deg must be in (0, 89] deg");
   if (!(clearance_m >= -10.0 && clearance_m <= 10.0)) bad("clearance_m must be in [-10, 10] m");
   if (azimuth_rays < 8 || azimuth_rays > 7200) bad("azimuth_rays must be in [8, 7200]");
+  if (!(sweep_delay_s >= 0.0 && sweep_delay_s <= 10.0)) bad("sweep_delay_s must be in [0, 10] s");
 }
 
 SeenFloor::SeenFloor(const SeenFloorConfig& cfg) : cfg_(cfg) {
@@ -200,13 +201,22 @@ void SeenFloor::addBody(const Vec3& q) {
   auto own_f = static_cast<float>(own), top_f = static_cast<float>(top);
   if (static_cast<double>(own_f) > own) own_f = std::nextafter(own_f, -std::numeric_limits<float>::infinity());
   if (static_cast<double>(top_f) < top) top_f = std::nextafter(top_f, std::numeric_limits<float>::infinity());
-  // slot() is not const; the disc's columns are collected first.
-  std::vector<std::pair<std::int64_t, std::int64_t>> cols;
   forEachBodyColumn(q, [&](std::int64_t cx, std::int64_t cy) {
-    cols.emplace_back(cx, cy);
+    merge(slot(cx, cy), own_f, top_f);  // rounded outward: allows(q) holds exactly
     return true;
   });
-  for (const auto& [cx, cy] : cols) merge(slot(cx, cy), own_f, top_f);  // rounded outward: allows(q) holds exactly
+}
+
+void SeenFloor::addPose(TimeNs stamp_ns, const Vec3& q, const OccupancyQuery* occluders) {
+  if (!allFinite(q)) throw std::invalid_argument("SeenFloor::addPose: sensor position is not finite");
+  if (!pending_.empty() && stamp_ns < pending_.back().first) pending_.clear();
+  pending_.emplace_back(stamp_ns, q);
+  const auto delay = static_cast<TimeNs>(cfg_.sweep_delay_s * 1e9);
+  while (!pending_.empty() && pending_.front().first <= stamp_ns - delay) {
+    addSensorPose(pending_.front().second, occluders);
+    pending_.pop_front();
+  }
+  addBody(q);
 }
 
 void SeenFloor::forgetOutside(const Aabb& box_w) {

@@ -24,7 +24,6 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
-#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -275,7 +274,6 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
   core::SeenFloor floor{core::SeenFloorConfig{}};
   const double band_min = files.world == "forest" ? -1e4 : 0.5, band_max = files.world == "campus" ? 25.0 : 1e4;
   const core::FlightEnvelopeQuery envelope(grid, band_min, band_max, seen_floor ? &floor : nullptr);
-  std::deque<std::pair<core::TimeNs, Vec3>> pending;  // poses waiting sweep_delay_s (1 s)
   core::TimeNs t = rec.steps.front().delta.stamp_ns;
   const core::TimeNs t_end = rec.steps.back().delta.stamp_ns;
   core::TimeNs last_topo = t - topo_period;
@@ -322,14 +320,7 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
         graph_version = topo.version();
       }
     }
-    if (seen_floor && feed.lastOdom()) {
-      pending.emplace_back(t, feed.lastOdom()->pose_w.position);
-      while (!pending.empty() && pending.front().first <= t - core::fromSec(1.0)) {
-        floor.addSensorPose(pending.front().second, &grid);
-        pending.pop_front();
-      }
-      floor.addBody(feed.lastOdom()->pose_w.position);
-    }
+    if (seen_floor && feed.lastOdom()) floor.addPose(t, feed.lastOdom()->pose_w.position, &grid);
     if (feed.lastOdom() && !set.clusters.empty()) {
       PlannerInput in;
       in.now_ns = t;

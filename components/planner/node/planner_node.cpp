@@ -8,7 +8,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <deque>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -52,7 +51,7 @@ class PlannerNode {
     sf.get("max_elevation_deg", sf_cfg.max_elevation_deg, {0.001, 89.0}, "deg");
     sf.get("clearance_m", sf_cfg.clearance_m, {-10.0, 10.0}, "m");
     sf.get("sweep_period_s", sweep_period_s_, {0.0, 10.0}, "s");
-    sf.get("sweep_delay_s", sweep_delay_s_, {0.0, 10.0}, "s");
+    sf.get("sweep_delay_s", sf_cfg.sweep_delay_s, {0.0, 10.0}, "s");
     sf.get("forget_outside_window", forget_outside_window_);
     sf.get("occluded_by_map", floor_occluded_);
     sf.get("azimuth_rays", sf_cfg.azimuth_rays, {8, 7200});
@@ -129,7 +128,6 @@ class PlannerNode {
         const core::SeenFloorConfig cfg = seen_floor_->config();
         seen_floor_.emplace(cfg);
         have_sweep_ = false;
-        pending_sweeps_.clear();
         ctx_.stats().add("planner.seen_floor_resets");
         log::warn("planner: map/update numbering restarted ({} -> {}): sliding_map restarted, seen floor cleared",
                   last_map_seq_, u.seq);
@@ -160,21 +158,10 @@ class PlannerNode {
     // A stamp that went back (a restarted simulator's clock) sweeps at once instead of
     // waiting until the clock passes the old stamp.
     const node::TimeNs since = o.stamp_ns - last_sweep_ns_;
-    if (since < 0) pending_sweeps_.clear();
     if (seen_floor_ && (!have_sweep_ || since < 0 || since >= static_cast<node::TimeNs>(sweep_period_s_ * 1e9))) {
       auto t = ctx_.stats().time("planner.seen_floor");
-      // The body now; the beams of a pose once the map has taken in the scans around it
-      // (sweep_delay_s): swept at once, the occluders its own scan hit are not in the map yet
-      // (2 hits occupy, map updates lag) and the beams pass through them (campus seed 1,
-      // 89 s: a roof edge first seen while climbing past it; the claims beyond went under the
-      // roof and the robot descended onto it).
-      pending_sweeps_.emplace_back(o.stamp_ns, o.pose_w.position);
-      const auto delay = static_cast<node::TimeNs>(sweep_delay_s_ * 1e9);
-      while (!pending_sweeps_.empty() && pending_sweeps_.front().first <= o.stamp_ns - delay) {
-        seen_floor_->addSensorPose(pending_sweeps_.front().second, floor_occluded_ ? &replica_ : nullptr);
-        pending_sweeps_.pop_front();
-      }
-      seen_floor_->addBody(o.pose_w.position);
+      // The body now, the beams sweep_delay_s late (SeenFloor::addPose).
+      seen_floor_->addPose(o.stamp_ns, o.pose_w.position, floor_occluded_ ? &replica_ : nullptr);
       last_sweep_ns_ = o.stamp_ns;
       have_sweep_ = true;
       ctx_.stats().setBytes("planner.seen_floor", seen_floor_->bytes());
@@ -288,8 +275,6 @@ class PlannerNode {
   double band_min_z_ = -1e4, band_max_z_ = 1e4;
   std::optional<core::SeenFloor> seen_floor_;
   double sweep_period_s_ = 0.1;
-  double sweep_delay_s_ = 1.0;
-  std::deque<std::pair<node::TimeNs, core::Vec3>> pending_sweeps_;  // poses waiting for the map (stamp, sensor position)
   bool forget_outside_window_ = false;
   bool floor_occluded_ = true;  // the map's occupied cells occlude the sweep
   node::TimeNs last_sweep_ns_ = 0;

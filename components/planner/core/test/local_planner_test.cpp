@@ -554,6 +554,25 @@ TEST(SeenFloor, AClaimHoldsOnlyUpToTheHighestBeam) {
   EXPECT_THROW(core::SeenFloor{bad}, std::invalid_argument);
 }
 
+TEST(SeenFloor, AddPoseSweepsTheBeamsLateAndTheBodyAtOnce) {
+  core::SeenFloor f{core::SeenFloorConfig{}};  // sweep_delay_s 1
+  f.addPose(0, Vec3(0.2, 0.2, 2.5));
+  EXPECT_FLOAT_EQ(f.floorAt(0.1, 0.3), 2.2f);        // the body at once
+  EXPECT_TRUE(std::isinf(f.floorAt(5.2, 0.2)));       // the beams not yet
+  f.addPose(core::fromSec(0.5), Vec3(0.2, 0.2, 2.5));
+  EXPECT_TRUE(std::isinf(f.floorAt(5.2, 0.2)));
+  EXPECT_EQ(f.pendingPoses(), 2u);
+  f.addPose(core::fromSec(1.0), Vec3(0.2, 0.2, 2.5));  // the first pose is 1 s old now
+  EXPECT_NEAR(f.floorAt(5.2, 0.2), 2.5 - std::tan(7.0 * M_PI / 180.0) * 4.8, 1e-5);
+  EXPECT_EQ(f.pendingPoses(), 2u);
+  f.addPose(core::fromSec(0.2), Vec3(0.2, 0.2, 2.5));  // a restarted clock: the waiting poses are dropped
+  EXPECT_EQ(f.pendingPoses(), 1u);
+  EXPECT_THROW(f.addPose(0, Vec3(std::nan(""), 0, 1)), std::invalid_argument);
+  core::SeenFloorConfig bad;
+  bad.sweep_delay_s = -1.0;
+  EXPECT_THROW(core::SeenFloor{bad}, std::invalid_argument);
+}
+
 TEST(SeenFloor, ForgetsTheColumnsTheMapWindowLeft) {
   core::SeenFloorConfig cfg;
   cfg.enabled = true;

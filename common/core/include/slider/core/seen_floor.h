@@ -39,11 +39,13 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <limits>
 #include <unordered_map>
 #include <vector>
 
 #include "slider/core/geometry.h"
+#include "slider/core/time.h"
 
 namespace slider::core {
 
@@ -57,6 +59,7 @@ struct SeenFloorConfig {
   double max_elevation_deg = 52.0; // (0, 89]: highest beam of the sensor (the span's top; 89: unlimited in practice)
   double clearance_m = 0.3;        // [-10, 10]: how far above the floor the robot centre must stay (< 0: below)
   int azimuth_rays = 720;          // [8, 7200]: rays per pose of the occluded sweep (0.5 deg: 0.11 m apart at 13 m)
+  double sweep_delay_s = 1.0;      // [0, 10]: addPose sweeps a pose's beams this late (the body at once)
   void validate() const;           // throws std::invalid_argument naming the field
 };
 
@@ -73,6 +76,14 @@ class SeenFloor {
   // caller that sweeps poses late (after the map has taken in their scans). Throws
   // std::invalid_argument when not finite.
   void addBody(const Vec3& body_w);
+  // A pose stamped stamp_ns: the body at once, the beams once sweep_delay_s old (when the map
+  // holds what that pose's scan hit: swept at once, the beams pass through the occluders its
+  // own scan hit, 2 hits occupy and map updates lag; campus seed 1, 89 s, claims under a roof
+  // first seen that instant). Poses older than the delay are swept now, then the body again
+  // (a late sweep must not replace the current body's span). A stamp before the previous one
+  // (a restarted clock) drops the waiting poses. Throws std::invalid_argument when not finite.
+  void addPose(TimeNs stamp_ns, const Vec3& sensor_w, const OccupancyQuery* occluders = nullptr);
+  [[nodiscard]] std::size_t pendingPoses() const { return pending_.size(); }
   // Forgets every column not entirely inside the xy extent of box_w (e.g. the map window).
   void forgetOutside(const Aabb& box_w);
   // The swept span of the column holding (x, y): its floor (+infinity if never swept) and
@@ -127,6 +138,7 @@ class SeenFloor {
   std::vector<float> claim_;  // the span's floor
   std::vector<std::uint8_t> shadow_;
   std::unordered_map<std::int64_t, Tile> tiles_;
+  std::deque<std::pair<TimeNs, Vec3>> pending_;  // poses of addPose waiting for sweep_delay_s
   // Last tile looked up (queries come in runs along a trajectory).
   mutable std::int64_t last_key_ = std::numeric_limits<std::int64_t>::min();
   mutable const Tile* last_tile_ = nullptr;
