@@ -89,16 +89,25 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
   const std::int64_t x0 = column(q.x() - r), y0 = column(q.y() - r);
   const std::int64_t nx = column(q.x() + r) - x0 + 1, ny = column(q.y() + r) - y0 + 1;
   claim_.assign(static_cast<std::size_t>(nx * ny), -std::numeric_limits<float>::infinity());
+  claim_top_.assign(static_cast<std::size_t>(nx * ny), std::numeric_limits<float>::infinity());
   shadow_.assign(static_cast<std::size_t>(nx * ny), 0);
   auto at = [&](double x, double y) {
     return static_cast<std::size_t>((column(y) - y0) * nx + (column(x) - x0));
   };
   const auto k_top = static_cast<std::int64_t>(std::floor(q.z() / res));  // the cell holding the sensor height
-  const double reach = 0.71 * res;  // a cell's top face extends this far beyond the step point
+  const double reach = 0.71 * res;  // a cell's faces extend this far beyond the step point
+  // The tan of the beam that clears height dz (relative to the sensor) over a whole cell whose
+  // centre is h away: its nearest edge when the beam must rise, its farthest when it may fall.
+  // over: the beam passes above dz (a floor), else below it (a ceiling).
+  auto clearing = [&](double dz, double h, bool over) {
+    const double d_far = h + reach, d_near = std::max(h - reach, 1e-3);
+    return over ? dz / (dz > 0.0 ? d_near : d_far) : dz / (dz >= 0.0 ? d_far : d_near);
+  };
   for (int a = 0; a < cfg_.azimuth_rays; ++a) {
     const double az = 2.0 * M_PI * (a + 0.5) / cfg_.azimuth_rays;
     const double dx = std::cos(az), dy = std::sin(az);
-    double t_low = -slope_;  // tan of the lowest beam that has passed every obstacle so far
+    double t_low = -slope_;     // tan of the lowest beam that has passed over every obstacle so far
+    double t_high = slope_up_;  // tan of the highest beam that has passed under every obstacle so far
     bool ended = false;
     for (double h = 0.5 * res; h <= r; h += res) {
       const double x = q.x() + h * dx, y = q.y() + h * dy;
@@ -107,27 +116,38 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
         shadow_[i] = 1;
         continue;
       }
-      // The highest occupied cell between the lowest beam and the sensor height.
+      // The highest occupied cell between the lowest beam and the sensor height: a cell at the
+      // sensor's height ends the ray (nothing behind a trunk is claimed), a lower one raises
+      // the lowest beam to pass a cell over its top (as the inflation's cell).
       const auto k_low = static_cast<std::int64_t>(std::floor((q.z() + h * t_low) / res));
-      for (std::int64_t k = k_top; k >= k_low; --k) {
-        if (!occ.isOccupied(Vec3(x, y, (static_cast<double>(k) + 0.5) * res))) continue;
-        const double top = static_cast<double>(k + 1) * res;
-        if (top >= q.z()) ended = true;  // at the sensor's height: the beams end here
-        else t_low = std::max(t_low, (top + res - q.z()) / (h + reach));  // a cell over the top (as the inflation's cell)
-        break;
+      if (const auto k = occ.firstOccupiedInColumn(x, y, static_cast<int>(k_top), static_cast<int>(std::min(k_low, k_top)))) {
+        if (*k == k_top) ended = true;
+        else t_low = std::max(t_low, clearing(static_cast<double>(*k + 2) * res - q.z(), h, true));
       }
-      if (ended) {
+      // The lowest occupied cell between the sensor height and the highest beam lowers the
+      // highest beam to pass a cell under its bottom: beams do not reach through a crown or a
+      // roof (campus seed 1, 53.9 s: poses under a crown claimed its unseen side up to 15 m).
+      if (!ended && t_high > 0.0) {
+        const auto k_high = static_cast<std::int64_t>(std::floor((q.z() + (h + reach) * t_high) / res));
+        if (k_high > k_top)
+          if (const auto k = occ.firstOccupiedInColumn(x, y, static_cast<int>(k_top + 1), static_cast<int>(k_high)))
+            t_high = std::min(t_high, clearing(static_cast<double>(*k - 1) * res - q.z(), h, false));
+      }
+      if (ended || t_high < t_low) {  // no beam passes on
+        ended = true;
         shadow_[i] = 1;
         continue;
       }
       claim_[i] = std::max(claim_[i], static_cast<float>(q.z() + h * t_low));
+      const double d_top = t_high >= 0.0 ? std::max(h - reach, 0.0) : h + reach;  // the beam's lowest point over the cell
+      claim_top_[i] = std::min(claim_top_[i], static_cast<float>(q.z() + d_top * t_high));
     }
   }
   for (std::int64_t j = 0; j < ny; ++j) {
     for (std::int64_t i = 0; i < nx; ++i) {
       const auto k = static_cast<std::size_t>(j * nx + i);
       if (shadow_[k] || !std::isfinite(claim_[k]) || !withinRange(x0 + i, y0 + j, q)) continue;
-      merge(slot(x0 + i, y0 + j), claim_[k], spanTop(x0 + i, y0 + j, q));
+      merge(slot(x0 + i, y0 + j), claim_[k], std::min(claim_top_[k], spanTop(x0 + i, y0 + j, q)));
     }
   }
 }

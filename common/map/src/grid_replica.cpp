@@ -145,6 +145,11 @@ bool GridReplica::lineFree(const Vec3& a_w, const Vec3& b_w, bool inflated) cons
   if (!grid_) return a_w.allFinite() && b_w.allFinite();
   return grid_->lineFree(a_w, b_w, inflated);
 }
+std::optional<int> GridReplica::firstOccupiedInColumn(double x_w, double y_w, int k_from, int k_to) const {
+  if (!grid_ || !std::isfinite(x_w) || !std::isfinite(y_w)) return std::nullopt;
+  const Vec3i g = grid_->index().toGlobal(Vec3(x_w, y_w, 0.0));
+  return grid_->firstOccupiedInColumn(g.x(), g.y(), k_from, k_to);
+}
 Aabb GridReplica::windowBounds() const { return grid_ ? grid_->index().bounds() : Aabb{}; }
 std::optional<RayHit> GridReplica::raycast(const Vec3& origin_w, const Vec3& dir_w, double max_range_m,
                                            bool inflated) const {

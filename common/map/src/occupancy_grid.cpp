@@ -1,6 +1,7 @@
 #include "slider/map/occupancy_grid.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -215,6 +216,51 @@ std::optional<RayHit> OccupancyGrid::raycast(const Vec3& origin_w, const Vec3& d
     return true;
   });
   return hit;
+}
+
+std::size_t OccupancyGrid::findBit(std::size_t a, std::size_t b, bool lowest) const {
+  const std::size_t wa = a >> 6, wb = b >> 6;
+  auto word = [&](std::size_t w) {
+    std::uint64_t m = bits_[w];
+    if (w == wa) m &= ~std::uint64_t{0} << (a & 63U);
+    if (w == wb) m &= ~std::uint64_t{0} >> (63U - (b & 63U));
+    return m;
+  };
+  if (lowest) {
+    for (std::size_t w = wa; w <= wb; ++w)
+      if (const std::uint64_t m = word(w)) return (w << 6) + static_cast<std::size_t>(std::countr_zero(m));
+  } else {
+    for (std::size_t w = wb + 1; w-- > wa;)
+      if (const std::uint64_t m = word(w)) return (w << 6) + 63U - static_cast<std::size_t>(std::countl_zero(m));
+  }
+  return std::numeric_limits<std::size_t>::max();
+}
+
+std::optional<int> OccupancyGrid::firstOccupiedInColumn(int gx, int gy, int k_from, int k_to) const {
+  const IndexBox w = index_.window();
+  if (gx < w.min.x() || gx > w.max.x() || gy < w.min.y() || gy > w.max.y()) return std::nullopt;
+  const bool up = k_to >= k_from;
+  const int lo = std::max(std::min(k_from, k_to), w.min.z()), hi = std::min(std::max(k_from, k_to), w.max.z());
+  if (lo > hi) return std::nullopt;
+  // [lo, hi] holds at most size.z cells: slots posMod(lo) .. size.z - 1, then 0 .. (wrapped).
+  const int sz = index_.size().z();
+  const std::size_t base = index_.addressLocal(Vec3i(posMod(gx, index_.size().x()), posMod(gy, index_.size().y()), 0));
+  const int s_lo = posMod(lo, sz);
+  const int first_end = std::min(hi, lo + (sz - 1 - s_lo));  // the last k of the first run
+  auto scan = [&](int k0, int k1) -> std::optional<int> {  // k0..k1 in contiguous slots
+    const int s0 = posMod(k0, sz);
+    const std::size_t a = base + static_cast<std::size_t>(s0), b = a + static_cast<std::size_t>(k1 - k0);
+    const std::size_t hit = findBit(a, b, up);
+    if (hit == std::numeric_limits<std::size_t>::max()) return std::nullopt;
+    return k0 + static_cast<int>(hit - a);
+  };
+  if (up) {
+    if (auto k = scan(lo, first_end)) return k;
+    return first_end < hi ? scan(first_end + 1, hi) : std::nullopt;
+  }
+  if (first_end < hi)
+    if (auto k = scan(first_end + 1, hi)) return k;
+  return scan(lo, first_end);
 }
 
 GridMemory OccupancyGrid::memoryBytes() const {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 namespace slider::map {
@@ -163,6 +164,31 @@ TEST(GridReplica, RaycastAndBoxQueryOnReplica) {
   box.max = Vec3(-0.35, -0.35, 0.25);
   EXPECT_EQ(r.occupiedIn(box), std::vector<Vec3i>{Vec3i(-4, -4, 2)});
   EXPECT_GT(r.memoryBytes().total(), 0U);
+}
+
+TEST(GridReplica, ColumnQueryAgreesWithTheCellByCellDefault) {
+  // The override scans the grid's words; the interface's default asks isOccupied per cell.
+  GridReplica r;
+  EXPECT_EQ(r.firstOccupiedInColumn(0.05, 0.05, 0, 5), std::nullopt);  // no map yet
+  auto k = base(1, true);
+  k.window_center_i = Vec3i(0, 0, 3);
+  for (int z = -2; z <= 8; z += 3) add(k.occupied_added, Vec3i(1, -1, z));
+  add(k.occupied_added, Vec3i(-2, 4, 7));
+  ASSERT_TRUE(r.applyUpdate(k).ok());
+  const core::OccupancyQuery& q = r;
+  int hits = 0;
+  for (double x = -1.2; x <= 1.2; x += 0.1)
+    for (double y = -1.2; y <= 1.2; y += 0.1)
+      for (int k0 = -4; k0 <= 10; k0 += 2)
+        for (int k1 = -4; k1 <= 10; k1 += 3) {
+          const auto want = q.core::OccupancyQuery::firstOccupiedInColumn(x, y, k0, k1);
+          ASSERT_EQ(q.firstOccupiedInColumn(x, y, k0, k1), want) << x << " " << y << " " << k0 << " " << k1;
+          hits += want.has_value();
+        }
+  EXPECT_GT(hits, 20);
+  EXPECT_EQ(q.firstOccupiedInColumn(0.15, -0.05, 8, -3), 7);  // downwards: the highest first
+  EXPECT_EQ(q.firstOccupiedInColumn(0.15, -0.05, -3, 8), -2);
+  EXPECT_EQ(q.firstOccupiedInColumn(std::nan(""), 0.0, 0, 5), std::nullopt);
 }
 
 }  // namespace

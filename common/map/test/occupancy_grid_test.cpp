@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -97,6 +98,37 @@ TEST(OccupancyGrid, RandomEditsAndSlidesMatchBruteForce) {
   g.slideTo(g.index().center() + Vec3i(100, 0, 0));
   EXPECT_EQ(g.occupiedCount(), 0U);
   expectInflationMatchesBruteForce(g);
+}
+
+TEST(OccupancyGrid, FirstOccupiedInColumnMatchesACellByCellScan) {
+  // A column 70 cells tall spans two words and wraps in the ring buffer once the window has
+  // slid; ranges reach beyond the window (unknown = free) and run both ways.
+  std::mt19937 rng(11);
+  OccupancyGrid g(0.1, Vec3i(5, 3, 71), Vec3i(2, -1, 10), 0.0);
+  std::uniform_int_distribution<int> slide(-40, 40);
+  int hits = 0, misses = 0;
+  for (int round = 0; round < 12; ++round) {
+    g.slideTo(g.index().center() + Vec3i(round % 3 - 1, 0, slide(rng)));
+    const IndexBox w = g.index().window();
+    std::uniform_int_distribution<int> z(w.min.z() - 5, w.max.z() + 5);
+    for (int n = 0; n < 60; ++n) g.setOccupied(Vec3i(w.min.x() + n % 5, w.min.y() + n % 3, z(rng)));
+    for (int n = 0; n < 300; ++n) {
+      const int gx = w.min.x() - 1 + static_cast<int>(rng() % 7), gy = w.min.y() - 1 + static_cast<int>(rng() % 5);
+      const int k0 = z(rng), k1 = z(rng);
+      std::optional<int> want;
+      for (int k = k0;; k += k1 >= k0 ? 1 : -1) {
+        if (g.occupiedAt(Vec3i(gx, gy, k))) {
+          want = k;
+          break;
+        }
+        if (k == k1) break;
+      }
+      ASSERT_EQ(g.firstOccupiedInColumn(gx, gy, k0, k1), want) << gx << " " << gy << " " << k0 << " " << k1;
+      (want ? hits : misses) += 1;
+    }
+  }
+  EXPECT_GT(hits, 500);
+  EXPECT_GT(misses, 300);
 }
 
 TEST(OccupancyGrid, WideKernelUsesSixteenBitCounts) {

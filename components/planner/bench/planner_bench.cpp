@@ -283,7 +283,7 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
   std::uint64_t graph_version = 0;
   core::Trajectory cur;
   bool have_traj = false;
-  std::vector<double> sel_cpu, loc_cpu, sel_wall, loc_wall, vcs, vps_n, graph_nodes, atsp_nodes;
+  std::vector<double> floor_cpu, sel_cpu, loc_cpu, sel_wall, loc_wall, vcs, vps_n, graph_nodes, atsp_nodes;
   int replans = 0, with_goal = 0, success = 0, braking = 0, kept = 0, new_goals = 0, exact = 0, colliding = 0, colliding_braking = 0, start_inflated = 0, colliding_start_inflated = 0;
   std::map<std::string, int> failures, failure_details;
   while (t <= t_end && static_cast<std::size_t>(replans) < max_replans) {
@@ -320,7 +320,11 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
         graph_version = topo.version();
       }
     }
-    if (seen_floor && feed.lastOdom()) floor.addPose(t, feed.lastOdom()->pose_w.position, &grid);
+    if (seen_floor && feed.lastOdom()) {
+      const double c0 = cpuMs();
+      floor.addPose(t, feed.lastOdom()->pose_w.position, &grid);
+      floor_cpu.push_back(cpuMs() - c0);
+    }
     if (feed.lastOdom() && !set.clusters.empty()) {
       PlannerInput in;
       in.now_ns = t;
@@ -390,6 +394,7 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
   j["flight_s"] = core::toSec(t_end - rec.steps.front().delta.stamp_ns);
   j["selection"] = {{"cpu", summary(sel_cpu)}, {"wall", summary(sel_wall)}};
   j["local_planning"] = {{"cpu", summary(loc_cpu)}, {"wall", summary(loc_wall)}};
+  if (seen_floor) j["seen_floor_add_pose"] = {{"cpu", summary(floor_cpu)}};
   j["replans_with_goal"] = with_goal;
   j["local_success"] = success;
   j["braking"] = braking;

@@ -510,6 +510,41 @@ TEST(SeenFloor, TheMapOccludesTheSweep) {
   EXPECT_THROW(core::SeenFloor{c}, std::invalid_argument);
 }
 
+TEST(SeenFloor, TheMapOccludesTheUpwardBeams) {
+  // Campus seed 1, 53.9 s: poses at 5.5-7.2 m under a tree crown claimed its unseen side up
+  // to 15 m (the upward beams passed through the crown) and the robot, descending beside it
+  // from 12.8 m, hit it. A crown (a box, z in [4, 7]) over x in [3, 6] and a sensor at 2 m:
+  // the beams pass a cell under its bottom (3.9 m) and, beyond it, rise from its far edge.
+  TestGrid g(Vec3(-20, -20, 0), Vec3(20, 20, 10), 0.1);
+  g.addBox(Vec3(3.0, -2, 4.0), Vec3(5.95, 2, 6.95));
+  core::SeenFloor cone{core::SeenFloorConfig{}}, occ{core::SeenFloorConfig{}};
+  const Vec3 q(0.05, 0.05, 2.0);
+  cone.addSensorPose(q);
+  occ.addSensorPose(q, &g);
+  EXPECT_GT(cone.topAt(3.2, 0.25), 5.5f);   // the bare beams: 2 + 1.28 * 2.95
+  EXPECT_LT(occ.topAt(3.2, 0.25), 3.9f);    // under the crown's bottom, a cell below it
+  EXPECT_GT(occ.topAt(3.2, 0.25), 3.0f);
+  EXPECT_LT(occ.topAt(5.7, 0.25), 3.9f);
+  const float behind = occ.topAt(8.2, 0.25);  // beyond: the beam under the far edge, 2 + 1.9 * 8.2 / 6
+  EXPECT_LT(behind, 4.7f);
+  EXPECT_GT(behind, 4.0f);
+  EXPECT_GT(cone.topAt(8.2, 0.25), 10.0f);
+  EXPECT_NEAR(occ.floorAt(8.2, 0.25), cone.floorAt(8.2, 0.25), 0.02);  // the floor is not the crown's business
+  EXPECT_TRUE(cone.allows(Vec3(8.25, 0.25, 6.0)));
+  EXPECT_FALSE(occ.allows(Vec3(8.25, 0.25, 6.0)));  // beside the crown's far side: never in view
+  EXPECT_TRUE(occ.allows(Vec3(8.25, 0.25, 3.5)));
+  EXPECT_NEAR(occ.topAt(-8.2, 0.25), cone.topAt(-8.2, 0.25), 0.12);  // the other side is open
+  // A ceiling from a cell over the sensor's cell (its bottom 2.1 m): only the beams at or
+  // below the horizontal pass a cell under it, so beyond its edge the span tops out at 2 m.
+  TestGrid low(Vec3(-20, -20, 0), Vec3(20, 20, 10), 0.1);
+  low.addBox(Vec3(1.0, -20, 2.1), Vec3(20, 20, 2.5));
+  core::SeenFloor under{core::SeenFloorConfig{}};
+  under.addSensorPose(q, &low);
+  EXPECT_NEAR(under.topAt(4.2, 0.25), 2.0f, 1e-4);
+  EXPECT_NEAR(under.floorAt(4.2, 0.25), cone.floorAt(4.2, 0.25), 0.02);
+  EXPECT_GT(under.topAt(-4.2, 0.25), 6.0f);
+}
+
 TEST(SeenFloor, TheBodyMustNotReachIntoAWallsColumn) {
   // Campus seed 1, 31.7 s: the robot descended beside a building, its centre's column swept
   // to the ground, the wall's column (0.3 m away) never swept below the roof; the body hit

@@ -4,6 +4,7 @@
 // simple grids in tests. Unknown space is free (optimistic paradigm).
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "slider/core/geometry.h"
 #include "slider/core/seen_floor.h"
@@ -25,6 +26,18 @@ class OccupancyQuery {
   [[nodiscard]] virtual bool lineFree(const Vec3& a_w, const Vec3& b_w, bool inflated) const = 0;
   // Window bounds in metres (world frame).
   [[nodiscard]] virtual Aabb windowBounds() const = 0;
+  // The column of cells holding (x_w, y_w), from height cell k_from to k_to inclusive (k:
+  // floor(z / resolution()); either direction): the first raw occupied cell met, or nullopt.
+  // The seen floor's sweep asks this per ray step; a map that stores its columns contiguously
+  // answers it a word at a time (map::GridReplica), this default a cell at a time.
+  [[nodiscard]] virtual std::optional<int> firstOccupiedInColumn(double x_w, double y_w, int k_from, int k_to) const {
+    const double res = resolution();
+    const int step = k_to >= k_from ? 1 : -1;
+    for (int k = k_from;; k += step) {
+      if (isOccupied(Vec3(x_w, y_w, (static_cast<double>(k) + 0.5) * res))) return k;
+      if (k == k_to) return std::nullopt;
+    }
+  }
 };
 
 // The flight envelope over another map, for the robot centre: space below min_z_m or above
@@ -61,6 +74,9 @@ class FlightEnvelopeQuery final : public OccupancyQuery {
     return base_->lineFree(a_w, b_w, inflated);
   }
   [[nodiscard]] Aabb windowBounds() const override { return base_->windowBounds(); }
+  [[nodiscard]] std::optional<int> firstOccupiedInColumn(double x_w, double y_w, int k_from, int k_to) const override {
+    return base_->firstOccupiedInColumn(x_w, y_w, k_from, k_to);
+  }
   [[nodiscard]] double minZ() const { return min_z_; }
   [[nodiscard]] double maxZ() const { return max_z_; }
 

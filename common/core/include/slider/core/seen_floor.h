@@ -27,8 +27,11 @@
 // A pose's claim is a span, [lowest beam, highest beam (max_elevation_deg)] over the column:
 // the floor swept from a pose under a tree crown does not hold at the crown's height (campus
 // seed 1, 330 s: a claim from 1.1 m let the robot descend onto a crown's shoulder at 8.1 m).
-// The robot's bottom must lie inside the span; above the bottom, unknown is free (the upward
-// beams are not occluded by the map, and the space over the body is assumed free as before).
+// The robot's bottom must lie inside the span; above the bottom, unknown is free. The map
+// occludes the upward beams too: every occupied cell above the sensor lowers the highest beam
+// to pass a cell under its bottom (campus seed 1, 53.9 s: poses at 5.5-7.2 m under a crown
+// claimed its unseen side up to 15 m and the robot, descending beside it, hit it). The sweep
+// asks the map a column range per ray step (OccupancyQuery::firstOccupiedInColumn).
 // Obstacles the map does not hold do not occlude (a branch hit once, hits_to_occupy 2).
 // Tiles of 16 x 16 columns in a hash. The floor must only claim what the map still knows:
 // the sliding map forgets the cells that leave its window, so forgetOutside(window) forgets
@@ -135,7 +138,8 @@ class SeenFloor {
   double slope_up_ = 0.0;  // tan(max_elevation)
   // Scratch of the occluded sweep: per column of the pose's square, the claim and whether an
   // ended ray crossed it.
-  std::vector<float> claim_;  // the span's floor
+  std::vector<float> claim_;      // the span's floor
+  std::vector<float> claim_top_;  // the span's top (where the map lowers the highest beam)
   std::vector<std::uint8_t> shadow_;
   std::unordered_map<std::int64_t, Tile> tiles_;
   std::deque<std::pair<TimeNs, Vec3>> pending_;  // poses of addPose waiting for sweep_delay_s

@@ -69,6 +69,7 @@ class GridReplica final : public core::OccupancyQuery {
   [[nodiscard]] bool isInflated(const Vec3& p_w) const override;
   [[nodiscard]] bool lineFree(const Vec3& a_w, const Vec3& b_w, bool inflated) const override;
   [[nodiscard]] Aabb windowBounds() const override;
+  [[nodiscard]] std::optional<int> firstOccupiedInColumn(double x_w, double y_w, int k_from, int k_to) const override;
 
   // Index-level queries.
   [[nodiscard]] bool isOccupied(const Vec3i& idx_g) const { return grid_ && grid_->occupiedAt(idx_g); }

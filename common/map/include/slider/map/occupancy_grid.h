@@ -133,9 +133,16 @@ class OccupancyGrid {
   template <class Visit>
   bool walk(const Vec3& a_w, const Vec3& b_w, Visit&& visit) const;
 
+  // The cells (gx, gy, k) for k from k_from to k_to inclusive (either direction): the first
+  // occupied one met, or nullopt (cells outside the window are unknown = free). A column's
+  // slots are contiguous in memory (z fastest), so this scans 64 cells per word.
+  [[nodiscard]] std::optional<int> firstOccupiedInColumn(int gx, int gy, int k_from, int k_to) const;
+
   [[nodiscard]] GridMemory memoryBytes() const;
 
  private:
+  // The lowest (or highest) set bit in bit addresses [a, b], or SIZE_MAX.
+  [[nodiscard]] std::size_t findBit(std::size_t a, std::size_t b, bool lowest) const;
   struct KernelRun { int dx, dy, dz_min, dz_max; };
 
   [[nodiscard]] bool bit(std::size_t a) const { return ((bits_[a >> 6] >> (a & 63U)) & 1U) != 0; }
