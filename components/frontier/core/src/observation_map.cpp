@@ -1,5 +1,7 @@
 #include "slider/frontier/observation_map.h"
 
+#include <algorithm>
+
 namespace slider::frontier {
 
 VoxelKey ObservationMap::blockKey(VoxelKey key) {
@@ -37,6 +39,9 @@ std::pair<ObsVoxel*, bool> ObservationMap::emplace(VoxelKey key) {
   if ((b.mask >> bit & 1U) != 0) return {&b.voxels[r], false};
   b.mask |= std::uint64_t{1} << bit;
   ++size_;
+  // Grow by 4 voxels, not by doubling: a block holds at most 64 and most hold 10-30 (surfaces),
+  // so doubling left a quarter of the map's bytes unused on average.
+  if (b.voxels.size() == b.voxels.capacity()) b.voxels.reserve(std::min<std::size_t>(b.voxels.size() + 4, 64));
   auto it = b.voxels.insert(b.voxels.begin() + static_cast<std::ptrdiff_t>(r), ObsVoxel{});
   return {&*it, true};
 }

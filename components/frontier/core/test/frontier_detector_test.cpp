@@ -418,20 +418,67 @@ TEST(FrontierDetector, GlobalVariantMatchesLocalOnSmallStaticScene) {
 }
 
 TEST(PoseHistory, MemoryCountsEachPoseOnce) {
-  // 13k poses (a 2.6 km flight at 0.2 m): positions, the sub-trees' index arrays and nodes,
-  // the tree index: at least 20 B per pose, and nowhere near the 117 B/pose that counting the
-  // whole dataset once per sub-tree reported.
+  // 13k poses (a 2.6 km flight at 0.2 m): positions (12 B), the tree's index array (4 B) and
+  // its nodes, each array grown by a quarter: at least 20 B per pose, at most 32 (the dynamic
+  // index this replaced held ~34; counting the whole dataset once per sub-tree said 117).
   PoseHistory h(0.2, 10.0);
   for (int i = 0; i < 13000; ++i) h.maybeAppend(at(0.25 * i * std::cos(i * 1e-3), 0.25 * i * std::sin(i * 1e-3)));
   ASSERT_EQ(h.size(), 13000u);
   const double per_pose = static_cast<double>(h.treeMemoryBytes()) / 13000.0;
   std::cout << "T_hist bytes per pose: " << per_pose << std::endl;
   EXPECT_GE(per_pose, 20.0);
-  EXPECT_LE(per_pose, 60.0);
+  EXPECT_LE(per_pose, 32.0);
+  EXPECT_LE(static_cast<double>(h.orientationMemoryBytes()) / 13000.0, 5.0);  // 4 B per pose, a quarter spare at most
   std::vector<std::uint32_t> near;
   h.radiusSearch(h.position(6000), 1.0, near);
   EXPECT_FALSE(near.empty());
   EXPECT_EQ(near.front(), 6000u);
+}
+
+TEST(PoseHistory, RadiusSearchFindsTreeAndTailPosesNearestFirst) {
+  // The tree holds the poses up to its last rebuild, the newest (< kTail) are scanned: a
+  // search must return the same set as brute force at every size, nearest first.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-6.0, 6.0);
+  PoseHistory h(0.2, 10.0);
+  std::vector<Vec3> pts;
+  std::vector<std::uint32_t> got;
+  for (int i = 0; i < 700; ++i) {
+    const Vec3 p(u(rng), u(rng), 0.5 * u(rng));
+    ASSERT_TRUE(h.append(core::Pose{p, core::Quat::Identity()}));
+    pts.push_back(p.cast<float>().cast<double>());
+    if (i % 37 != 0 && i != 699) continue;
+    for (int k = 0; k < 20; ++k) {
+      const Vec3 q(u(rng), u(rng), u(rng) * 0.5);
+      h.radiusSearch(q, 2.5, got);
+      std::vector<std::uint32_t> want;
+      for (std::size_t j = 0; j < pts.size(); ++j)
+        if ((pts[j] - q).squaredNorm() <= 2.5 * 2.5 * (1 + 1e-6)) want.push_back(static_cast<std::uint32_t>(j));
+      std::vector<std::uint32_t> sorted = got;
+      std::sort(sorted.begin(), sorted.end());
+      ASSERT_EQ(sorted, want) << "after " << i + 1 << " poses";
+      for (std::size_t j = 1; j < got.size(); ++j)
+        ASSERT_LE((pts[got[j - 1]] - q).squaredNorm(), (pts[got[j]] - q).squaredNorm() + 1e-6);
+    }
+  }
+}
+
+TEST(PoseHistory, OrientationsKeepTheirRotationWithinAFifthOfADegree) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g(0.0, 1.0);
+  PoseHistory h(0.2, 10.0);
+  double worst = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    core::Quat q(g(rng), g(rng), g(rng), g(rng));
+    q.normalize();
+    if (i == 0) q = core::Quat::Identity();
+    if (i == 1) q = core::Quat(0.0, 0.0, 0.0, -1.0);  // -identity: the same rotation
+    ASSERT_TRUE(h.append(core::Pose{Vec3(i, 0, 0), q}));
+    worst = std::max(worst, h.orientation(static_cast<std::uint32_t>(i)).angularDistance(q));
+    EXPECT_NEAR(h.orientation(static_cast<std::uint32_t>(i)).norm(), 1.0, 1e-12);
+  }
+  std::cout << "M_hist worst rotation error: " << worst * 180.0 / M_PI << " deg" << std::endl;
+  EXPECT_LT(worst, 0.2 * M_PI / 180.0);
 }
 
 TEST(FrontierDetector, RestoreStateKeepsClustersAndContinuesIds) {

@@ -2,6 +2,9 @@
 // with negative coordinates, block-boundary voxels and partial blocks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <iostream>
 #include <map>
 #include <random>
 
@@ -63,13 +66,22 @@ TEST(ObservationMap, MatchesAReferenceMapThroughInsertsAndPrunes) {
   EXPECT_GT(m.memoryBytes(), m.size() * sizeof(ObsVoxel));
 }
 
-TEST(ObservationMap, NormalRoundTripsAtFloatPrecision) {
-  std::mt19937 rng(3);
+TEST(ObservationMap, TheNormalSurvivesItsSixteenBitOctahedralCode) {
+  std::mt19937 rng(4);
   std::normal_distribution<double> g(0.0, 1.0);
   ObsVoxel v;
-  for (int i = 0; i < 1000; ++i) {
-    const core::Vec3 n = core::Vec3(g(rng), g(rng), g(rng)).normalized();
+  EXPECT_NEAR((v.normal() - core::Vec3::UnitZ()).norm(), 0.0, 1e-12);  // the default: +z
+  double worst = 0.0;
+  for (int i = 0; i < 5000; ++i) {
+    core::Vec3 n(g(rng), g(rng), g(rng));
+    if (i < 6) n = core::Vec3::Zero(), n[i % 3] = i < 3 ? 1.0 : -1.0;  // the axes
+    n.normalize();
     v.setNormal(n);
-    EXPECT_LT((v.normal() - n).norm(), 1e-6) << n.transpose();
+    worst = std::max(worst, std::acos(std::clamp(v.normal().dot(n), -1.0, 1.0)));
+    EXPECT_NEAR(v.normal().norm(), 1.0, 1e-12);
   }
+  std::cout << "ObsVoxel worst normal error: " << worst * 180.0 / M_PI << " deg" << std::endl;
+  EXPECT_LT(worst, 0.01 * M_PI / 180.0);
+  v.setNormal(core::Vec3(std::nan(""), 0, 0));
+  EXPECT_NEAR((v.normal() - core::Vec3::UnitZ()).norm(), 0.0, 1e-12);
 }

@@ -60,19 +60,46 @@ enum class Quality : std::uint8_t {
   kFrontier = 2,  // judged insufficient by the current pose and the history: a frontier
 };
 
-// 20 bytes (was 40: the best-distance fields were written, never read).
+// 12 bytes (was 20: the normal as three floats; 40 before that: the best-distance fields were
+// written, never read). The normal is stored in octahedral coordinates, two 16-bit integers
+// (error below 0.01 deg; Cigolle et al., "A Survey of Efficient Representations for
+// Independent Unit Vectors", JCGT 2014).
 struct ObsVoxel {
-  core::Vec3f n = core::Vec3f::UnitZ();  // unit surface normal, oriented towards the sensor
+  std::int16_t n_oct[2] = {0, 0};  // unit surface normal towards the sensor, octahedral (0, 0): +z
   std::uint32_t hist_checked = 0;  // history poses [0, hist_checked) already tested for this voxel
   Quality lidar = Quality::kPoor;
   Quality camera = Quality::kPoor;
   std::uint8_t normal_support = 0;  // scan points behind the normal estimate (saturates at 255)
   FrontierTier recorded = FrontierTier::kNone;  // tier under which L_clu / pending holds it
   [[nodiscard]] bool wellObserved() const { return lidar == Quality::kGood && camera == Quality::kGood; }
-  [[nodiscard]] core::Vec3 normal() const { return n.cast<double>(); }
-  void setNormal(const core::Vec3& normal_w) { n = normal_w.cast<float>(); }
+  [[nodiscard]] core::Vec3 normal() const {
+    double x = n_oct[0] / 32767.0, y = n_oct[1] / 32767.0;
+    const double z = 1.0 - std::abs(x) - std::abs(y);
+    if (z < 0.0) {
+      const double t = x;
+      x = (1.0 - std::abs(y)) * (t >= 0.0 ? 1.0 : -1.0);
+      y = (1.0 - std::abs(t)) * (y >= 0.0 ? 1.0 : -1.0);
+    }
+    return core::Vec3(x, y, z).normalized();
+  }
+  // normal_w need not be unit length; a zero or non-finite vector stores +z.
+  void setNormal(const core::Vec3& normal_w) {
+    const double l1 = normal_w.lpNorm<1>();
+    if (!(l1 > 1e-12) || !std::isfinite(l1)) {
+      n_oct[0] = n_oct[1] = 0;
+      return;
+    }
+    double x = normal_w.x() / l1, y = normal_w.y() / l1;
+    if (normal_w.z() < 0.0) {
+      const double t = x;
+      x = (1.0 - std::abs(y)) * (t >= 0.0 ? 1.0 : -1.0);
+      y = (1.0 - std::abs(t)) * (y >= 0.0 ? 1.0 : -1.0);
+    }
+    n_oct[0] = static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0, 1.0) * 32767.0));
+    n_oct[1] = static_cast<std::int16_t>(std::lround(std::clamp(y, -1.0, 1.0) * 32767.0));
+  }
 };
-static_assert(sizeof(ObsVoxel) == 20);
+static_assert(sizeof(ObsVoxel) == 12);
 
 // The map: a hash of 4x4x4-voxel blocks (0.8 m at 0.2 m); each block holds a 64-bit mask of
 // the voxels present and their ObsVoxels packed in mask order, so a voxel costs its 20 bytes

@@ -1,12 +1,22 @@
 #pragma once
-// Sparse global history (paper Table I): T_hist, the positions of past body poses in an
-// incremental kd-tree (nanoflann's dynamic index), and M_hist, their orientations keyed by
-// history index. A pose is appended every history_min_dist_m of travel or
-// history_min_angle_deg of rotation since the last stored pose, from the start of the
-// mission; nothing is ever removed.
+// Sparse global history (paper Table I): T_hist, the positions of past body poses in a
+// kd-tree (nanoflann), and M_hist, their orientations keyed by history index. A pose is
+// appended every history_min_dist_m of travel or history_min_angle_deg of rotation since the
+// last stored pose, from the start of the mission; nothing is ever removed.
+//
+// T_hist: poses are only appended, so the tree is a static kd-tree over the first `built`
+// poses, rebuilt once kTail newer poses have gathered (a search scans those directly). That
+// holds a pose in its 12-byte position, one 4-byte index and a share of the tree's nodes
+// (~25 B/pose), where nanoflann's dynamic index kept log2(N) sub-trees whose index arrays
+// keep their capacity after every merge and one more int per pose (~34 B/pose). Rebuilding
+// 16k poses takes ~2 ms, once per kTail appends (~13 m of flight).
 //
 // M_hist: the history index is dense (0..N-1), so the hash keyed by it is a plain vector
-// (an identity hash with no buckets or collisions); lookups stay O(1).
+// (an identity hash with no buckets or collisions); lookups stay O(1). An orientation is
+// stored in 32 bits ("smallest three": the largest quaternion component dropped, the other
+// three in 10 bits each; error < 0.2 deg, against the history's 10 deg rotation step).
+//
+// Both arrays grow by a quarter, not by doubling (doubling left up to half their bytes unused).
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -35,19 +45,25 @@ class PoseHistory {
 
   [[nodiscard]] std::size_t size() const { return positions_.size(); }
   [[nodiscard]] core::Vec3 position(std::uint32_t i) const { return positions_[i].cast<double>(); }
-  [[nodiscard]] core::Quat orientation(std::uint32_t i) const { return orientations_[i].cast<double>(); }
+  [[nodiscard]] core::Quat orientation(std::uint32_t i) const { return unpackQuat(orientations_[i]); }
   [[nodiscard]] core::Pose pose(std::uint32_t i) const { return core::Pose{position(i), orientation(i)}; }
 
   // Bytes of T_hist (points, tree nodes and index arrays) and of M_hist.
   [[nodiscard]] std::size_t treeMemoryBytes() const;
   [[nodiscard]] std::size_t orientationMemoryBytes() const;
+  // Poses newer than the tree, scanned directly by radiusSearch; the tree is rebuilt when
+  // this many have gathered.
+  static constexpr std::size_t kTail = 64;
+  // The 32-bit orientation code (unit quaternion in, unit quaternion out; q and -q alike).
+  static std::uint32_t packQuat(const core::Quat& q_unit);
+  static core::Quat unpackQuat(std::uint32_t code);
 
  private:
-  struct Tree;  // nanoflann::KDTreeSingleIndexDynamicAdaptor over positions_ (kept out of the header)
+  struct Tree;  // nanoflann::KDTreeSingleIndexAdaptor over positions_[0, built) (kept out of the header)
   double min_dist_m_;
   double min_angle_rad_;
   std::vector<core::Vec3f> positions_;
-  std::vector<Eigen::Quaternionf> orientations_;  // M_hist
+  std::vector<std::uint32_t> orientations_;  // M_hist (packQuat)
   std::unique_ptr<Tree> tree_;
 };
 
