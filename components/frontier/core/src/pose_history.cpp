@@ -27,7 +27,7 @@ struct PoseHistory::Tree {
   HistoryCloud cloud;
   Index index;
   explicit Tree(const std::vector<core::Vec3f>* pts)
-      : cloud{pts, 0}, index(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10)) {}
+      : cloud{pts, 0}, index(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {}
 };
 
 namespace {

@@ -419,15 +419,16 @@ TEST(FrontierDetector, GlobalVariantMatchesLocalOnSmallStaticScene) {
 
 TEST(PoseHistory, MemoryCountsEachPoseOnce) {
   // 13k poses (a 2.6 km flight at 0.2 m): positions (12 B), the tree's index array (4 B) and
-  // its nodes, each array grown by a quarter: at least 20 B per pose, at most 32 (the dynamic
-  // index this replaced held ~34; counting the whole dataset once per sub-tree said 117).
+  // its nodes (32-pose leaves), each array grown by a quarter: at least 16 B per pose, at most
+  // 24 (the dynamic index this replaced held ~34; counting the whole dataset once per sub-tree
+  // said 117).
   PoseHistory h(0.2, 10.0);
   for (int i = 0; i < 13000; ++i) h.maybeAppend(at(0.25 * i * std::cos(i * 1e-3), 0.25 * i * std::sin(i * 1e-3)));
   ASSERT_EQ(h.size(), 13000u);
   const double per_pose = static_cast<double>(h.treeMemoryBytes()) / 13000.0;
   std::cout << "T_hist bytes per pose: " << per_pose << std::endl;
-  EXPECT_GE(per_pose, 20.0);
-  EXPECT_LE(per_pose, 32.0);
+  EXPECT_GE(per_pose, 16.0);
+  EXPECT_LE(per_pose, 24.0);
   EXPECT_LE(static_cast<double>(h.orientationMemoryBytes()) / 13000.0, 5.0);  // 4 B per pose, a quarter spare at most
   std::vector<std::uint32_t> near;
   h.radiusSearch(h.position(6000), 1.0, near);

@@ -54,6 +54,10 @@ class PoseHistory {
   // Poses newer than the tree, scanned directly by radiusSearch; the tree is rebuilt when
   // this many have gathered.
   static constexpr std::size_t kTail = 64;
+  // Poses per kd-tree leaf: a search returns tens to hundreds of poses (radius 5-12 m at
+  // 0.2 m spacing), so larger leaves cost little and the tree holds a third of the nodes of
+  // nanoflann's default 10 (6 -> 2 B per pose).
+  static constexpr std::size_t kLeafSize = 32;
   // The 32-bit orientation code (unit quaternion in, unit quaternion out; q and -q alike).
   static std::uint32_t packQuat(const core::Quat& q_unit);
   static core::Quat unpackQuat(std::uint32_t code);
