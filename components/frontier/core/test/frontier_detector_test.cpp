@@ -420,7 +420,7 @@ TEST(FrontierDetector, GlobalVariantMatchesLocalOnSmallStaticScene) {
 TEST(PoseHistory, MemoryCountsEachPoseOnce) {
   // 13k poses (a 2.6 km flight at 0.2 m): positions (12 B), the tree's index array (4 B) and
   // its nodes (32-pose leaves), each array grown by a quarter: at least 16 B per pose, at most
-  // 24 (the dynamic index this replaced held ~34; counting the whole dataset once per sub-tree
+  // 24 (the dynamic index this replaced held 38; counting the whole dataset once per sub-tree
   // said 117).
   PoseHistory h(0.2, 10.0);
   for (int i = 0; i < 13000; ++i) h.maybeAppend(at(0.25 * i * std::cos(i * 1e-3), 0.25 * i * std::sin(i * 1e-3)));

@@ -7,9 +7,11 @@
 // T_hist: poses are only appended, so the tree is a static kd-tree over the first `built`
 // poses, rebuilt once kTail newer poses have gathered (a search scans those directly). That
 // holds a pose in its 12-byte position, one 4-byte index and a share of the tree's nodes
-// (~25 B/pose), where nanoflann's dynamic index kept log2(N) sub-trees whose index arrays
-// keep their capacity after every merge and one more int per pose (~34 B/pose). Rebuilding
-// 16k poses takes ~2 ms, once per kTail appends (~13 m of flight).
+// (21.5 B/pose with 32-pose leaves, measured on 13k poses), where nanoflann's dynamic index
+// kept log2(N) sub-trees whose index arrays keep their capacity after every merge, and one
+// more int per pose (38 B/pose measured on 13k poses before session 8). A rebuild
+// comes once per kTail appends (~13 m of flight); appending 13k poses, with their 203
+// rebuilds, takes 60-90 ms in all (PoseHistory.MemoryCountsEachPoseOnce).
 //
 // M_hist: the history index is dense (0..N-1), so the hash keyed by it is a plain vector
 // (an identity hash with no buckets or collisions); lookups stay O(1). An orientation is
