@@ -72,14 +72,17 @@ struct ObsVoxel {
   std::uint8_t normal_support = 0;  // scan points behind the normal estimate (saturates at 255)
   FrontierTier recorded = FrontierTier::kNone;  // tier under which L_clu / pending holds it
   [[nodiscard]] bool wellObserved() const { return lidar == Quality::kGood && camera == Quality::kGood; }
+  // The octahedron's lower half folded onto the outer triangles of the square and back (its
+  // own inverse).
+  static void foldOctahedral(double& x, double& y) {
+    const double t = x;
+    x = (1.0 - std::abs(y)) * (t >= 0.0 ? 1.0 : -1.0);
+    y = (1.0 - std::abs(t)) * (y >= 0.0 ? 1.0 : -1.0);
+  }
   [[nodiscard]] core::Vec3 normal() const {
     double x = n_oct[0] / 32767.0, y = n_oct[1] / 32767.0;
     const double z = 1.0 - std::abs(x) - std::abs(y);
-    if (z < 0.0) {
-      const double t = x;
-      x = (1.0 - std::abs(y)) * (t >= 0.0 ? 1.0 : -1.0);
-      y = (1.0 - std::abs(t)) * (y >= 0.0 ? 1.0 : -1.0);
-    }
+    if (z < 0.0) foldOctahedral(x, y);
     return core::Vec3(x, y, z).normalized();
   }
   // normal_w need not be unit length; a zero or non-finite vector stores +z.
@@ -90,11 +93,7 @@ struct ObsVoxel {
       return;
     }
     double x = normal_w.x() / l1, y = normal_w.y() / l1;
-    if (normal_w.z() < 0.0) {
-      const double t = x;
-      x = (1.0 - std::abs(y)) * (t >= 0.0 ? 1.0 : -1.0);
-      y = (1.0 - std::abs(t)) * (y >= 0.0 ? 1.0 : -1.0);
-    }
+    if (normal_w.z() < 0.0) foldOctahedral(x, y);
     n_oct[0] = static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0, 1.0) * 32767.0));
     n_oct[1] = static_cast<std::int16_t>(std::lround(std::clamp(y, -1.0, 1.0) * 32767.0));
   }
