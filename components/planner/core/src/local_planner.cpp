@@ -277,8 +277,10 @@ bool LocalPlanner::isBlocked(const Trajectory& traj, const core::OccupancyQuery&
   return false;
 }
 
-Vec3 LocalPlanner::localGoal(const std::vector<Vec3>& ref, const core::OccupancyQuery& map, bool* reaches_end) const {
+Vec3 LocalPlanner::localGoal(const std::vector<Vec3>& ref, const core::OccupancyQuery& map, bool* reaches_end,
+                             double* walked_m) const {
   if (reaches_end) *reaches_end = true;
+  if (walked_m) *walked_m = 0.0;
   if (ref.empty()) return Vec3::Zero();
   const Aabb win = shrink(map.windowBounds(), cfg_.window_margin_m);
   Vec3 goal = ref.front();
@@ -296,6 +298,7 @@ Vec3 LocalPlanner::localGoal(const std::vector<Vec3>& ref, const core::Occupancy
         return goal;
       }
       goal = p;
+      if (walked_m) *walked_m = w;
     }
     walked += len;
   }
@@ -495,11 +498,12 @@ std::vector<Aabb> LocalPlanner::corridor(const std::vector<Vec3>& path, const co
 
 LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec3>& reference_w, double goal_yaw_rad,
                                    const core::OccupancyQuery& map, core::TimeNs now_ns,
-                                   const Trajectory* previous) const {
+                                   const Trajectory* previous, const Vec3* via_w) const {
   if (!core::allFinite(start.position_w) || !core::allFinite(start.velocity_w) ||
       !core::allFinite(start.acceleration_w) || !std::isfinite(start.yaw_rad) || !std::isfinite(start.yaw_rate))
     throw std::invalid_argument("LocalPlanner::plan: start state is not finite");
   if (!std::isfinite(goal_yaw_rad)) throw std::invalid_argument("LocalPlanner::plan: goal yaw is not finite");
+  if (via_w != nullptr && !core::allFinite(*via_w)) throw std::invalid_argument("LocalPlanner::plan: via point is not finite");
   for (const auto& p : reference_w)
     if (!core::allFinite(p)) throw std::invalid_argument("LocalPlanner::plan: reference path holds a non-finite point");
 
@@ -528,13 +532,34 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   if (ref.empty()) ref.push_back(start.position_w);
   if ((ref.front() - start.position_w).norm() > 1e-6) ref.insert(ref.begin(), start.position_w);
   bool reaches_end = true;
-  Vec3 lg = localGoal(ref, map, &reaches_end);
-  // A goal inside (or touching) the inflated layer: walk back toward the start to a point
-  // whose A* cell is free.
+  double lg_walked = 0.0;
+  Vec3 lg = localGoal(ref, map, &reaches_end, &lg_walked);
+  // A* cells around a point are free (the goal's and the via's test).
   const double hc = 0.5 * std::max(cfg_.astar_resolution_m, map.resolution());
   auto cellFree = [&](const Vec3& p) {
     return !map.isInflated(p) && boxFree(Aabb{p - Vec3::Constant(hc), p + Vec3::Constant(hc)}, map, map.resolution());
   };
+  // The via: a vertex of the reference before the local goal. Not free: the reference ends
+  // there (the local goal walks back from it below).
+  const Vec3* via = nullptr;
+  if (via_w != nullptr) {
+    double s = 0.0;
+    for (std::size_t k = 1; k < ref.size(); ++k) {
+      s += (ref[k] - ref[k - 1]).norm();
+      if ((ref[k] - *via_w).norm() >= 1e-6) continue;
+      if (s + cfg_.min_plan_dist_m < lg_walked) {
+        if (!cellFree(*via_w)) {
+          lg = *via_w;
+          reaches_end = true;
+        } else if ((*via_w - start.position_w).norm() >= cfg_.min_plan_dist_m) {
+          via = via_w;
+        }
+      }
+      break;
+    }
+  }
+  // A goal inside (or touching) the inflated layer: walk back toward the start to a point
+  // whose A* cell is free.
   if (!cellFree(lg)) {
     const Vec3 to_start = start.position_w - lg;
     const double len = to_start.norm();
@@ -544,7 +569,6 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
     }
     reaches_end = false;
   }
-  res.local_goal_w = lg;
 
   const double speed0 = start.velocity_w.norm();
   std::vector<Vec3> guide;
@@ -552,9 +576,25 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
     guide = {start.position_w, lg};
     res.stats.guide_reached_goal = true;
     res.stats.guide_points = 2;
+  } else if (via != nullptr) {
+    // To the via and on from it: the via is a guide point, so a waypoint of the trajectory.
+    guide = guidePath(start.position_w, *via, ref, map, res.stats);
+    if (res.stats.guide_reached_goal) {
+      LocalPlanStats on_stats;
+      const std::vector<Vec3> on = guidePath(*via, lg, ref, map, on_stats);
+      res.stats.astar_expansions += on_stats.astar_expansions;
+      if (on_stats.guide_reached_goal && on.size() >= 2) {
+        guide.insert(guide.end(), on.begin() + 1, on.end());
+        res.stats.guide_points = static_cast<int>(guide.size());
+      } else {
+        lg = *via;  // nothing goes on past the via inside the window: stop there
+        reaches_end = true;
+      }
+    }
   } else {
     guide = guidePath(start.position_w, lg, ref, map, res.stats);
   }
+  res.local_goal_w = lg;
   res.guide_path_w = guide;
   if (!res.stats.guide_reached_goal && !cfg_.allow_partial_guide)
     return fail(LocalFailure::kNoGuidePath, "local goal not reachable inside the window", res);

@@ -88,8 +88,10 @@ PlannerOutput Planner::planAlong(const PlannerInput& in, const PlanStart& s, con
       break;
     }
   }
-  // Fly through: go on toward the next viewpoint (graph path, else straight).
-  if (next_w != nullptr && cfg_.fly_through && core::allFinite(*next_w) && (*next_w - goal_w).norm() > 1e-3) {
+  // Fly through: go on toward the next viewpoint (graph path, else straight), passing through
+  // the goal (the local planner's via point).
+  const bool through = next_w != nullptr && cfg_.fly_through && core::allFinite(*next_w) && (*next_w - goal_w).norm() > 1e-3;
+  if (through) {
     const GraphPath np = in.paths->shortestPath(goal_w, *next_w);
     if (np.found && np.waypoints_w.size() >= 2) {
       for (std::size_t k = 1; k + 1 < np.waypoints_w.size(); ++k) full.push_back(np.waypoints_w[k]);
@@ -97,7 +99,7 @@ PlannerOutput Planner::planAlong(const PlannerInput& in, const PlanStart& s, con
     full.push_back(*next_w);
   }
   out.reference_w = truncatePath(full, cfg_.local.horizon_m);
-  LocalPlanResult lr = local_.plan(s, out.reference_w, goal_yaw, *in.map, in.now_ns, in.current);
+  LocalPlanResult lr = local_.plan(s, out.reference_w, goal_yaw, *in.map, in.now_ns, in.current, through ? &goal_w : nullptr);
   out.trajectory = std::move(lr.trajectory);
   out.local = lr.stats;
   out.local_success = lr.success;

@@ -234,11 +234,64 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
     res.tour.push_back(vcs.clusters[vc_order[static_cast<std::size_t>(final_order[k] - 1)]].id);
   previous_tour_ = res.tour;
 
-  if (keep && goal_) {
-    if (final_order.size() > 2) {
-      res.has_next = true;
-      res.next_w = pts[static_cast<std::size_t>(final_order[2])];
+  // Order of the viewpoints of the first VC: a small open ATSP from the robot (or, when the
+  // goal is kept, from the goal: what comes after it), ending at the next VC's representative
+  // when there is one. Returns indices into cand, -1 for the next VC's representative.
+  const bool has_next = final_order.size() > 2;
+  const Vec3 next_p = has_next ? pts[static_cast<std::size_t>(final_order[2])] : Vec3::Zero();
+  const double next_yaw = has_next ? yaws[static_cast<std::size_t>(final_order[2])] : 0.0;
+  const std::size_t first_vc = vc_order[static_cast<std::size_t>(final_order[1] - 1)];
+  auto innerOrder = [&](const Goal* from_goal) {
+    std::vector<std::size_t> members;
+    for (std::size_t k = 0; k < cand.size(); ++k)
+      if (cand[k].vc_index == first_vc && !(from_goal != nullptr && cand[k].frontier_id == from_goal->frontier_id))
+        members.push_back(k);
+    std::vector<int> order;
+    if (members.empty()) {
+      if (has_next) order.push_back(-1);
+      return order;
     }
+    const Vec3 p0 = from_goal != nullptr ? from_goal->position_w : robot_w;
+    const double yaw0 = from_goal != nullptr ? from_goal->yaw_rad : robot_yaw_rad;
+    std::vector<Vec3> mp;
+    for (auto k : members) mp.push_back(cand[k].p);
+    // From the robot along the graph; from the goal straight (a VC's viewpoints are mutually visible).
+    const std::vector<double> l0 = from_goal != nullptr ? std::vector<double>{} : paths.lengthsFrom(robot_w, mp);
+    const auto mm = static_cast<Eigen::Index>(members.size());
+    const Eigen::Index nn = mm + 1 + (has_next ? 1 : 0);
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(nn, nn);
+    const double big = 1e6;
+    for (Eigen::Index a = 0; a < nn; ++a)
+      for (Eigen::Index b = 1; b < nn; ++b) {
+        if (a == b) continue;
+        const bool b_next = has_next && b == nn - 1, a_next = has_next && a == nn - 1;
+        if (a_next) { M(a, b) = big; continue; }  // the next VC comes last
+        const Vec3 pa = a == 0 ? p0 : cand[members[static_cast<std::size_t>(a - 1)]].p;
+        const double ya = a == 0 ? yaw0 : cand[members[static_cast<std::size_t>(a - 1)]].yaw;
+        const Vec3 pb = b_next ? next_p : cand[members[static_cast<std::size_t>(b - 1)]].p;
+        const double yb = b_next ? next_yaw : cand[members[static_cast<std::size_t>(b - 1)]].yaw;
+        double len = (pb - pa).norm();
+        if (a == 0 && !b_next && from_goal == nullptr) {
+          const double l = l0[static_cast<std::size_t>(b - 1)];
+          len = std::isfinite(l) ? l : cfg_.no_path_factor * len;
+        }
+        M(a, b) = transition(len, ya, yb) + (a == 0 && from_goal == nullptr ? robotPenalty(robot_w, velocity_w, pb) : 0.0);
+      }
+    const AtspResult inner = solveOpenAtsp(M, cfg_.atsp);
+    for (std::size_t k = 1; k < inner.order.size(); ++k) {
+      const auto i = static_cast<Eigen::Index>(inner.order[k]);
+      order.push_back(has_next && i == nn - 1 ? -1 : static_cast<int>(members[static_cast<std::size_t>(i - 1)]));
+    }
+    return order;
+  };
+  auto setNext = [&](int k) {
+    res.has_next = true;
+    res.next_w = k < 0 ? next_p : cand[static_cast<std::size_t>(k)].p;
+  };
+
+  if (keep && goal_) {
+    const std::vector<int> after = innerOrder(&*goal_);
+    if (!after.empty()) setNext(after.front());
     res.stats.kept_previous = true;
     res.has_goal = true;
     res.goal = *goal_;
@@ -246,47 +299,10 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
     return res;
   }
 
-  // Order of the viewpoints inside the first VC: small open ATSP from the robot, ending at the
-  // next VC's representative when there is one.
-  first = final_order[1];
-  const std::size_t first_vc = vc_order[static_cast<std::size_t>(first - 1)];
-  std::vector<std::size_t> members;
-  for (std::size_t k = 0; k < cand.size(); ++k)
-    if (cand[k].vc_index == first_vc) members.push_back(k);
-  const bool has_next = final_order.size() > 2;
-  std::vector<Vec3> mp;
-  for (auto k : members) mp.push_back(cand[k].p);
-  const std::vector<double> lr = paths.lengthsFrom(robot_w, mp);
-  const auto mm = static_cast<Eigen::Index>(members.size());
-  const Eigen::Index nn = mm + 1 + (has_next ? 1 : 0);
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(nn, nn);
-  const Vec3 next_p = has_next ? pts[static_cast<std::size_t>(final_order[2])] : Vec3::Zero();
-  const double next_yaw = has_next ? yaws[static_cast<std::size_t>(final_order[2])] : 0.0;
-  const double big = 1e6;
-  for (Eigen::Index a = 0; a < nn; ++a)
-    for (Eigen::Index b = 1; b < nn; ++b) {
-      if (a == b) continue;
-      const bool b_next = has_next && b == nn - 1, a_next = has_next && a == nn - 1;
-      if (a_next) { M(a, b) = big; continue; }  // the next VC comes last
-      const Vec3 pa = a == 0 ? robot_w : cand[members[static_cast<std::size_t>(a - 1)]].p;
-      const double ya = a == 0 ? robot_yaw_rad : cand[members[static_cast<std::size_t>(a - 1)]].yaw;
-      const Vec3 pb = b_next ? next_p : cand[members[static_cast<std::size_t>(b - 1)]].p;
-      const double yb = b_next ? next_yaw : cand[members[static_cast<std::size_t>(b - 1)]].yaw;
-      double len = (pb - pa).norm();  // viewpoints of one VC are mutually visible
-      if (a == 0 && !b_next) {
-        const double l = lr[static_cast<std::size_t>(b - 1)];
-        len = std::isfinite(l) ? l : cfg_.no_path_factor * len;
-      }
-      M(a, b) = transition(len, ya, yb) + (a == 0 ? robotPenalty(robot_w, velocity_w, pb) : 0.0);
-    }
-  const AtspResult inner = solveOpenAtsp(M, cfg_.atsp);
-  const Node& g = cand[members[static_cast<std::size_t>(inner.order.at(1) - 1)]];
+  const std::vector<int> order = innerOrder(nullptr);
+  const Node& g = cand[static_cast<std::size_t>(order.at(0))];
   goal_ = Goal{g.p, g.yaw, g.vc_id, g.frontier_id};
-  if (inner.order.size() > 2) {
-    const auto k = static_cast<Eigen::Index>(inner.order[2]);
-    res.has_next = true;
-    res.next_w = (has_next && k == nn - 1) ? next_p : cand[members[static_cast<std::size_t>(k - 1)]].p;
-  }
+  if (order.size() > 1) setNext(order[1]);
   res.has_goal = true;
   res.goal = *goal_;
   res.detail = res.stats.followed_tour ? "tour: next VC of the previous tour" : "tour: new goal";

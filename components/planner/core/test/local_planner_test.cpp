@@ -703,3 +703,66 @@ TEST(LocalPlanner, DescendsOnlyIntoSpaceTheFovHasSwept) {
   EXPECT_NEAR(ok.trajectory.evaluateLocal(ok.trajectory.duration()).position.z(), 1.0, 1e-3);
   EXPECT_FALSE(denseCheck(ok.trajectory, env).collision);
 }
+
+namespace {
+// Closest approach of a trajectory to p (10 ms samples): distance and speed there.
+std::pair<double, double> closestApproach(const core::Trajectory& t, const Vec3& p) {
+  double best = std::numeric_limits<double>::infinity(), speed = 0.0;
+  for (double s = 0.0; s <= t.duration(); s += 0.01) {
+    const auto st = t.evaluateLocal(s);
+    const double d = (st.position - p).norm();
+    if (d < best) { best = d; speed = st.velocity.norm(); }
+  }
+  return {best, speed};
+}
+}  // namespace
+
+// A via on the reference before the local goal is a waypoint: the trajectory passes through
+// it at speed and goes on; without it the guide path cuts straight to the local goal.
+TEST(LocalPlanner, PassesThroughTheViaAtSpeedOnItsWayToTheLocalGoal) {
+  TestGrid g = openGrid();
+  LocalPlanner lp;
+  PlanStart s;
+  s.position_w = Vec3(0, 0, 1);
+  s.velocity_w = Vec3(2, 0, 0);
+  const Vec3 via(5, 2, 1);
+  const std::vector<Vec3> ref{s.position_w, via, Vec3(10, 0, 1)};
+  const auto with = lp.plan(s, ref, 0.0, g, 0, nullptr, &via);
+  ASSERT_TRUE(with.success) << with.stats.detail;
+  const auto [d_with, v_with] = closestApproach(with.trajectory, via);
+  EXPECT_LT(d_with, 0.05) << "the via is a waypoint";
+  EXPECT_GT(v_with, 1.5) << "passed at speed, not stopped at";
+  EXPECT_LT((with.trajectory.evaluateLocal(with.trajectory.duration()).position - Vec3(10, 0, 1)).norm(), 0.05);
+  EXPECT_FALSE(denseCheck(with.trajectory, g).collision);
+  const auto without = lp.plan(s, ref, 0.0, g, 0);
+  ASSERT_TRUE(without.success);
+  EXPECT_GT(closestApproach(without.trajectory, via).first, 0.5) << "A* alone cuts the corner";
+}
+
+// A via inside the inflated layer ends the trajectory short of it, at rest; a via beyond the
+// horizon leaves the plan as without it; a non-finite via is an error.
+TEST(LocalPlanner, AnUnusableViaEndsThePlanThereOrIsIgnored) {
+  TestGrid g(Vec3(-20, -20, -2), Vec3(20, 20, 6), 0.1);
+  g.addBox(Vec3(4.9, 1.9, 0.0), Vec3(5.1, 2.1, 3.0));  // a pole on the via
+  g.inflate(0.3);
+  g.setWindow(Vec3(0, 0, 1), Vec3(15, 15, 3));
+  LocalPlanner lp;
+  PlanStart s;
+  s.position_w = Vec3(0, 0, 1);
+  const Vec3 via(5, 2, 1);
+  const auto r = lp.plan(s, {s.position_w, via, Vec3(10, 0, 1)}, 0.0, g, 0, nullptr, &via);
+  ASSERT_TRUE(r.success) << r.stats.detail;
+  const auto end = r.trajectory.evaluateLocal(r.trajectory.duration());
+  EXPECT_LT((end.position - via).norm(), 1.0) << "stops at the via's edge of the layer";
+  EXPECT_LT(end.velocity.norm(), 1e-6);
+  EXPECT_FALSE(denseCheck(r.trajectory, g).collision);
+
+  TestGrid open = openGrid();
+  const Vec3 far(0, 30, 1);
+  const std::vector<Vec3> ref{s.position_w, Vec3(9, 0, 1), far};
+  const auto a = lp.plan(s, ref, 0.0, open, 0, nullptr, &far), b = lp.plan(s, ref, 0.0, open, 0);
+  ASSERT_TRUE(a.success && b.success);
+  EXPECT_NEAR(a.trajectory.duration(), b.trajectory.duration(), 1e-9) << "a via past the horizon changes nothing";
+  const Vec3 bad(std::nan(""), 0, 1);
+  EXPECT_THROW(lp.plan(s, ref, 0.0, open, 0, nullptr, &bad), std::invalid_argument);
+}

@@ -98,6 +98,32 @@ TEST(TargetSelector, OrdersViewpointsInsideTheFirstCluster) {
   EXPECT_TRUE(r.goal.position_w.isApprox(Vec3(2, 0, 1)));
 }
 
+// Where the tour goes after the goal (fly-through's next point): the next viewpoint of the
+// goal's VC, also on the replans that keep the goal; the next VC when the goal is its last.
+TEST(TargetSelector, TheNextPointIsWhatFollowsTheGoalInItsCluster) {
+  core::ViewpointClusterSet set;
+  set.clusters.push_back(vc(1, {{Vec3(2, 0, 1), 0.0}, {Vec3(4, 3, 1), 0.0}}, 10));
+  set.clusters.push_back(vc(2, {{Vec3(20, -3, 1), 0.0}}, 20));
+  TargetSelector sel;
+  auto r = sel.select(Vec3(0, 0, 1), Vec3::Zero(), 0.0, set, EuclidPaths{});
+  ASSERT_TRUE(r.has_goal && r.has_next);
+  EXPECT_EQ(r.goal.frontier_id, 10u);
+  EXPECT_TRUE(r.next_w.isApprox(Vec3(4, 3, 1))) << r.next_w.transpose();
+  r = sel.select(Vec3(0.5, 0, 1), Vec3(1, 0, 0), 0.0, set, EuclidPaths{});
+  ASSERT_TRUE(r.stats.kept_previous && r.has_next);
+  EXPECT_TRUE(r.next_w.isApprox(Vec3(4, 3, 1))) << "kept: still the goal's VC's next viewpoint, not VC 2: " << r.next_w.transpose();
+  // The second viewpoint's cluster is gone: after the goal comes VC 2.
+  set.clusters[0] = vc(1, {{Vec3(2, 0, 1), 0.0}}, 10);
+  r = sel.select(Vec3(1.0, 0, 1), Vec3(1, 0, 0), 0.0, set, EuclidPaths{});
+  ASSERT_TRUE(r.stats.kept_previous && r.has_next);
+  EXPECT_TRUE(r.next_w.isApprox(Vec3(20, -3, 1))) << r.next_w.transpose();
+  // Nothing after the goal: no next point.
+  set.clusters.pop_back();
+  r = sel.select(Vec3(1.2, 0, 1), Vec3(1, 0, 0), 0.0, set, EuclidPaths{});
+  ASSERT_TRUE(r.has_goal);
+  EXPECT_FALSE(r.has_next);
+}
+
 TEST(TargetSelector, NoFlipFlopBetweenEqualClusters) {
   core::ViewpointClusterSet set;
   set.clusters.push_back(vc(1, {{Vec3(-5, 0, 1), 0.0}}, 10));

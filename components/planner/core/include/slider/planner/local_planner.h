@@ -114,12 +114,18 @@ class LocalPlanner {
   // Plans from `start` along `reference_w` (polyline from near the robot to the goal; the
   // part beyond horizon_m or outside the window is cut off, the cut point is the local goal).
   // goal_yaw_rad is the yaw wanted at the end when the reference ends inside the horizon.
+  // via_w: a point of the reference the trajectory passes through on its way (the goal, when
+  // the reference goes on past it toward the next viewpoint). When it lies on the reference
+  // before the local goal, the guide path is searched to it and on from it, so it is a
+  // waypoint of the trajectory, passed at the speed its turn allows; a via that cannot be
+  // reached, or past which no guide path goes on, becomes the local goal (the trajectory ends
+  // at rest there).
   // On failure returns, with success = false, `previous` unchanged when it can be kept (see
   // keepableLeft), else brake(start, previous, ...).
-  // Throws std::invalid_argument on a non-finite start, reference point or yaw.
+  // Throws std::invalid_argument on a non-finite start, reference point, via or yaw.
   LocalPlanResult plan(const PlanStart& start, const std::vector<Vec3>& reference_w, double goal_yaw_rad,
                        const core::OccupancyQuery& map, core::TimeNs now_ns,
-                       const core::Trajectory* previous = nullptr) const;
+                       const core::Trajectory* previous = nullptr, const Vec3* via_w = nullptr) const;
 
   // Braking trajectory from `start`: to a stop along `previous` (if given and usable) within
   // a_max, else along the current velocity, else a hold at the start position. Never returns a
@@ -141,8 +147,10 @@ class LocalPlanner {
 
   // Building blocks (public for tests and the benchmark).
   // Local goal: walk the reference from its start, stop at horizon_m or where it leaves the
-  // window shrunk by window_margin_m. *reaches_end = the reference end was kept.
-  Vec3 localGoal(const std::vector<Vec3>& reference_w, const core::OccupancyQuery& map, bool* reaches_end) const;
+  // window shrunk by window_margin_m. *reaches_end = the reference end was kept; *walked_m =
+  // the local goal's arc length along the reference.
+  Vec3 localGoal(const std::vector<Vec3>& reference_w, const core::OccupancyQuery& map, bool* reaches_end,
+                 double* walked_m = nullptr) const;
   // A* (26-connected) on cells of astar_resolution_m; partial path to the closest cell when the
   // goal cannot be reached. Empty when the search is impossible.
   std::vector<Vec3> guidePath(const Vec3& start, const Vec3& goal, const std::vector<Vec3>& reference_w,
