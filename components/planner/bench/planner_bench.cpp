@@ -3,6 +3,10 @@
 // Writes <out>/planner_bench.json and prints it.
 //
 //   planner_bench [--out DIR] [--replay DIR [--max-replans N] [--no-seen-floor]]
+//                 [--closed-loop WORLD[,WORLD...] [--seed N] [--goals N]]
+//
+// --closed-loop: the local planner flies a seeded goal chain on the world's truth grid, with
+// plans ending at rest at each goal and flying through them (see benchClosedLoop).
 //
 // --replay DIR: recorded situations of a simulator flight (slider_record, see
 // scripts/record_flights.sh) instead of the synthetic ones. The viewpoint clusters and the
@@ -31,6 +35,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -44,6 +49,7 @@
 #include "slider/viewpoint/viewpoint_core.h"
 #include "slider/planner/local_planner.h"
 #include "slider/planner/target_selector.h"
+#include "slider/sim/world.h"
 #include "test_grid.h"
 
 using namespace slider;
@@ -252,6 +258,122 @@ nlohmann::json benchLocal() {
 }
 
 
+// Closed loop on a world's truth grid (everything known, inflated by the map's 0.4 m, a
+// 30 x 30 x 8 m window around the robot): the local planner flies a seeded chain of goals
+// (hops of 3-8 m in line of sight, turning up to 60 deg, heights 0.7-3.5 m, free; a U-turn
+// after 199 misses), replanning every 0.1 s
+// from the trajectory's state, as the node does. "stop": each plan ends at rest at its goal
+// (fly_through off); "through": the reference goes on to the next goal and the goal is the
+// local planner's via (fly_through on). A goal counts as reached within 0.6 m
+// (goal_reached_dist_m), given up after 10 s. Measures what the local planner alone makes of
+// such a chain: mean speed, share of time below 1 m/s, speed when a goal is reached.
+nlohmann::json benchClosedLoop(const std::string& world_name, std::uint64_t seed, int n_goals) {
+  sim::World w = world_name == "forest" ? sim::makeForest(seed)
+               : world_name == "open"   ? sim::makeForest(seed, 0.0)
+               : world_name == "garage" ? sim::makeGarage(seed)
+               : world_name == "campus" ? sim::makeCampus(seed)
+                                        : throw std::invalid_argument("--closed-loop: unknown world '" + world_name + "' (forest, garage, campus, open)");
+  const core::Aabb b = w.grid.bounds();
+  const auto d = w.grid.dims();
+  testutil::TestGrid g(b.min, b.max, w.grid.resolution());
+  for (int z = 0; z < d.z(); ++z)
+    for (int y = 0; y < d.y(); ++y)
+      for (int x = 0; x < d.x(); ++x)
+        if (w.grid.isOccupied(x, y, z)) g.setOccupied(w.grid.center({x, y, z}));
+  g.inflate(0.4);
+  const Vec3 half(15, 15, 4);
+  // The goal chain.
+  std::mt19937 rng(static_cast<unsigned>(seed));
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double z_lo = std::max(0.7, w.flight_z_min_m + 0.6), z_hi = std::min(3.5, w.flight_z_max_m - 0.5);
+  auto freeAround = [&](const Vec3& p) {
+    for (double dx = -0.2; dx <= 0.2; dx += 0.1)
+      for (double dy = -0.2; dy <= 0.2; dy += 0.1)
+        for (double dz = -0.2; dz <= 0.2; dz += 0.1)
+          if (g.isInflated(p + Vec3(dx, dy, dz))) return false;
+    return true;
+  };
+  g.setWindowBounds(b);
+  std::vector<Vec3> goals{w.start_pose_w.position};
+  double heading = w.start_pose_w.yaw();
+  for (int tries = 0; static_cast<int>(goals.size()) <= n_goals && tries < 200 * n_goals; ++tries) {
+    const double turn = (u01(rng) - 0.5) * 2.0 * (M_PI / 3.0) + (tries % 200 == 199 ? M_PI : 0.0);
+    const double hop = 3.0 + 5.0 * u01(rng), yaw = heading + turn;
+    const Vec3 p = goals.back() + Vec3(std::cos(yaw), std::sin(yaw), 0.0) * hop;
+    const Vec3 q(p.x(), p.y(), z_lo + (z_hi - z_lo) * u01(rng));
+    if (!b.contains(q - Vec3::Constant(1.0)) || !b.contains(q + Vec3::Constant(1.0)) || !freeAround(q) ||
+        !g.lineFree(goals.back(), q, true))
+      continue;
+    goals.push_back(q);
+    heading = yaw;
+  }
+  nlohmann::json out;
+  out["world"] = world_name;
+  out["seed"] = seed;
+  out["goals"] = goals.size() - 1;
+  out["note"] = "truth grid inflated 0.4 m, window 30x30x8 m, replan 0.1 s, reached within 0.6 m, 10 s per goal";
+  for (const bool through : {false, true}) {
+    LocalPlanner lp;
+    PlanStart s;
+    s.position_w = goals.front();
+    s.yaw_rad = w.start_pose_w.yaw();
+    core::Trajectory cur;
+    core::TimeNs now = 0;
+    double flown = 0.0, t = 0.0, slow_s = 0.0, v_reach = 0.0, vmax = 0.0, amax = 0.0;
+    int reached = 0, given_up = 0, plans = 0, failed = 0, collisions = 0;
+    std::vector<double> cpu;
+    for (std::size_t gi = 1; gi < goals.size(); ++gi) {
+      const Vec3 goal = goals[gi];
+      bool ok = false;
+      for (double tg = 0.0; tg < 10.0; tg += 0.1) {
+        g.setWindow(s.position_w, half);
+        std::vector<Vec3> ref{s.position_w, goal};
+        if (through && gi + 1 < goals.size()) ref.push_back(goals[gi + 1]);
+        const double c0 = cpuMs();
+        const auto r = lp.plan(s, ref, 0.0, g, now, cur.pieces.empty() ? nullptr : &cur, through ? &goal : nullptr);
+        cpu.push_back(cpuMs() - c0);
+        ++plans;
+        failed += !r.success;
+        cur = r.trajectory;
+        for (int k = 1; k <= 10; ++k) {  // fly 0.1 s, checked every 10 ms against the truth
+          const auto st = cur.evaluate(now + core::fromSec(0.01 * k));
+          collisions += w.grid.sphereCollides(st.position, 0.3);
+          vmax = std::max(vmax, st.velocity.norm());
+          amax = std::max(amax, st.acceleration.norm());
+        }
+        now += core::fromSec(0.1);
+        const Vec3 p0 = s.position_w;
+        s = PlanStart::from(cur.evaluate(now));
+        flown += (s.position_w - p0).norm();
+        t += 0.1;
+        if (s.velocity_w.norm() < 1.0) slow_s += 0.1;
+        if ((s.position_w - goal).norm() < 0.6) {
+          ok = true;
+          v_reach += s.velocity_w.norm();
+          break;
+        }
+      }
+      reached += ok;
+      given_up += !ok;
+    }
+    nlohmann::json m;
+    m["reached"] = reached;
+    m["given_up"] = given_up;
+    m["time_s"] = t;
+    m["flown_m"] = flown;
+    m["mean_speed_mps"] = t > 0 ? flown / t : 0.0;
+    m["time_below_1mps"] = t > 0 ? slow_s / t : 0.0;
+    m["speed_at_reach_mps"] = reached ? v_reach / reached : 0.0;
+    m["failed_plans"] = plans ? static_cast<double>(failed) / plans : 0.0;
+    m["collision_samples"] = collisions;
+    m["max_speed_mps"] = vmax;
+    m["max_accel_mps2"] = amax;
+    m["cpu"] = summary(cpu);
+    out[through ? "through" : "stop"] = m;
+  }
+  return out;
+}
+
 nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bool seen_floor) {
   const auto files = bench::FlightFiles::fromDir(dir);
   const viewpoint::DeltaRecording rec = viewpoint::loadRecording(files.clusters);
@@ -420,22 +542,48 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
 
 }  // namespace
 
+constexpr const char* kUsage =
+    "usage: planner_bench [--out DIR] [--replay DIR [--max-replans N] [--no-seen-floor]]\n"
+    "                     [--closed-loop WORLD[,WORLD...] [--seed N] [--goals N]]\n";
+
 int main(int argc, char** argv) {
-  std::string out_dir = "bench_results", replay;
+  std::string out_dir = "bench_results", replay, closed_loop;
+  std::uint64_t loop_seed = 1;
+  int loop_goals = 150;
   std::size_t max_replans = 1'000'000;
   bool seen_floor = true;
+  bool bad_arg = false;
+  // A whole number in [lo, hi], else a one-line error naming the option.
+  auto count = [&](const std::string& opt, const std::string& v, double lo, double hi) -> double {
+    std::size_t used = 0;
+    double x = 0.0;
+    try { x = std::stod(v, &used); } catch (const std::exception&) { used = 0; }
+    if (used != v.size() || !(x >= lo && x <= hi) || x != std::floor(x)) {
+      std::cerr << "planner_bench: " << opt << " '" << v << "' is not a whole number in [" << lo << ", " << hi << "]\n";
+      bad_arg = true;
+    }
+    return x;
+  };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) out_dir = argv[++i];
     else if (a.rfind("--out=", 0) == 0) out_dir = a.substr(6);
     else if (a == "--replay" && i + 1 < argc) replay = argv[++i];
-    else if (a == "--max-replans" && i + 1 < argc) max_replans = std::stoul(argv[++i]);
+    else if (a == "--max-replans" && i + 1 < argc) max_replans = static_cast<std::size_t>(count(a, argv[++i], 1, 1e9));
     else if (a == "--no-seen-floor") seen_floor = false;
-    else { std::cerr << "usage: planner_bench [--out DIR] [--replay DIR [--max-replans N] [--no-seen-floor]]\n"; return 2; }
+    else if (a == "--closed-loop" && i + 1 < argc) closed_loop = argv[++i];
+    else if (a == "--seed" && i + 1 < argc) loop_seed = static_cast<std::uint64_t>(count(a, argv[++i], 0, 1e15));
+    else if (a == "--goals" && i + 1 < argc) loop_goals = static_cast<int>(count(a, argv[++i], 1, 1e5));
+    else { std::cerr << kUsage; return 2; }
+    if (bad_arg) return 2;
   }
   try {
     nlohmann::json j;
-    if (!replay.empty()) {
+    if (!closed_loop.empty()) {
+      j["benchmark"] = "planner_closed_loop";
+      std::stringstream names(closed_loop);
+      for (std::string name; std::getline(names, name, ',');) j["worlds"][name] = benchClosedLoop(name, loop_seed, loop_goals);
+    } else if (!replay.empty()) {
       j["benchmark"] = "planner_recorded";
       j["note"] = "Sel. = Planner::selectGoal, local = Planner::planSelected per replan (0.1 s of recorded time), thread CPU ms (wall: the same in wall time)";
       j["paper_sel_s"] = {{"forest", 0.014}, {"garage", 0.010}, {"campus", 0.009}};
