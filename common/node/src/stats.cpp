@@ -68,6 +68,8 @@ void Stats::record(const std::string& stage, double ms) {
 void Stats::setBytes(const std::string& name, std::uint64_t bytes) {
   std::lock_guard lock(mutex_);
   bytes_[name] = bytes;
+  auto [it, fresh] = bytes_max_.try_emplace(name, bytes);
+  if (!fresh) it->second = std::max(it->second, bytes);
 }
 void Stats::add(const std::string& counter, std::uint64_t n) {
   std::lock_guard lock(mutex_);
@@ -113,7 +115,11 @@ core::ComponentStats Stats::snapshot(std::int64_t stamp_ns) {
     t.last_ms = s.last;
     out.stages.push_back(std::move(t));
   }
-  for (const auto& [name, b] : bytes_) out.memory_bytes.push_back({name, b});
+  // The largest value since the previous sample: the peak over the samples is the peak of
+  // the run whenever the samples are taken (they run on the wall clock, the structures grow
+  // with sim time).
+  for (const auto& [name, b] : bytes_max_) out.memory_bytes.push_back({name, b});
+  bytes_max_ = bytes_;
   for (const auto& [name, c] : counters_) out.counters.push_back({name, c});
   // Cumulative CPU time of the process (all threads), for the report's CPU per simulated second.
   out.counters.push_back({std::string(core::kProcessCpuMsCounter), static_cast<std::uint64_t>(std::llround(cpu * 1000.0))});

@@ -32,6 +32,12 @@ TEST(Stats, BytesCountersAndProcessFigures) {
   EXPECT_EQ(snap.component, "frontier");
   ASSERT_EQ(snap.memory_bytes.size(), 1u);
   EXPECT_EQ(snap.memory_bytes[0].value, 1234u);
+  // A structure that grew and shrank between two samples: the sample holds its largest
+  // size (its peak survives however the samples fall), the next one its size again.
+  s.setBytes("frontier.m_obs", 9000);
+  s.setBytes("frontier.m_obs", 2000);
+  EXPECT_EQ(s.snapshot(0).memory_bytes[0].value, 9000u);
+  EXPECT_EQ(s.snapshot(0).memory_bytes[0].value, 2000u);
   ASSERT_EQ(snap.counters.size(), 2u);
   EXPECT_EQ(snap.counters[0].name, "dropped.nan");
   EXPECT_EQ(snap.counters[0].value, 3u);

@@ -47,7 +47,7 @@ struct ComponentStats {
   std::uint64_t rss_bytes = 0;
   std::uint64_t peak_rss_bytes = 0;
   std::vector<StageTiming> stages;
-  std::vector<NamedValue> memory_bytes;   // bytes per named data structure
+  std::vector<NamedValue> memory_bytes;   // bytes per named data structure: the largest since the previous sample
   std::vector<NamedValue> counters;       // e.g. "dropped.lidar/points"
   bool operator==(const ComponentStats&) const = default;
 };

@@ -39,7 +39,8 @@ class Stats {
   void setState(core::ComponentState s);
   [[nodiscard]] core::ComponentState state() const;
 
-  // Builds the diag/stats sample: percentiles over the whole run, CPU since the last call,
+  // Builds the diag/stats sample: percentiles over the whole run, per structure the largest
+  // bytes set since the last call (then the last value again), CPU since the last call,
   // RSS from /proc/self/statm, and the counter core::kProcessCpuMsCounter (cumulative CPU).
   core::ComponentStats snapshot(std::int64_t stamp_ns);
   // Every stage's samples (ms), for reports and benchmarks.
@@ -55,7 +56,8 @@ class Stats {
   std::string component_;
   std::string host_;
   std::map<std::string, Stage> stages_;
-  std::map<std::string, std::uint64_t> bytes_;
+  std::map<std::string, std::uint64_t> bytes_;      // last value set per structure
+  std::map<std::string, std::uint64_t> bytes_max_;  // largest value set since the last snapshot
   std::map<std::string, std::uint64_t> counters_;
   core::ComponentState state_ = core::ComponentState::kStarting;
   double last_cpu_s_ = 0;
