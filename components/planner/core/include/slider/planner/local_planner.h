@@ -117,9 +117,10 @@ class LocalPlanner {
   // via_w: a point of the reference the trajectory passes through on its way (the goal, when
   // the reference goes on past it toward the next viewpoint). When it lies on the reference
   // before the local goal, the guide path is searched to it and on from it, so it is a
-  // waypoint of the trajectory, passed at the speed its turn allows; a via that cannot be
-  // reached, or past which no guide path goes on, becomes the local goal (the trajectory ends
-  // at rest there).
+  // waypoint of the trajectory, passed at the speed its turn allows. A via in the inflated
+  // layer ends the reference there; one A* cannot reach fails as an unreachable local goal
+  // does (kNoGuidePath); one past which no guide path goes on becomes the local goal (the
+  // trajectory ends at rest there).
   // On failure returns, with success = false, `previous` unchanged when it can be kept (see
   // keepableLeft), else brake(start, previous, ...).
   // Throws std::invalid_argument on a non-finite start, reference point, via or yaw.
