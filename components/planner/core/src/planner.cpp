@@ -36,7 +36,16 @@ std::vector<Vec3> truncatePath(const std::vector<Vec3>& path_w, double length_m)
   return out;
 }
 
-Planner::Planner(const PlannerConfig& cfg) : cfg_(cfg), selector_(cfg.selector), local_(cfg.local) { cfg_.validate(); }
+namespace {
+// The selector orders the kept goal's VC for its next point only when fly-through uses it.
+TargetSelectorConfig selectorFor(const PlannerConfig& cfg) {
+  TargetSelectorConfig s = cfg.selector;
+  s.next_for_kept_goal = cfg.fly_through;
+  return s;
+}
+}  // namespace
+
+Planner::Planner(const PlannerConfig& cfg) : cfg_(cfg), selector_(selectorFor(cfg)), local_(cfg.local) { cfg_.validate(); }
 
 void Planner::reset() {
   selector_.reset();

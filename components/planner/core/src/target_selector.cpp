@@ -290,8 +290,10 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
   };
 
   if (keep && goal_) {
-    const std::vector<int> after = innerOrder(&*goal_);
-    if (!after.empty()) setNext(after.front());
+    if (cfg_.next_for_kept_goal) {
+      const std::vector<int> after = innerOrder(&*goal_);
+      if (!after.empty()) setNext(after.front());
+    }
     res.stats.kept_previous = true;
     res.has_goal = true;
     res.goal = *goal_;

@@ -117,6 +117,14 @@ TEST(TargetSelector, TheNextPointIsWhatFollowsTheGoalInItsCluster) {
   r = sel.select(Vec3(1.0, 0, 1), Vec3(1, 0, 0), 0.0, set, EuclidPaths{});
   ASSERT_TRUE(r.stats.kept_previous && r.has_next);
   EXPECT_TRUE(r.next_w.isApprox(Vec3(20, -3, 1))) << r.next_w.transpose();
+  // Not asked for on kept goals (fly-through off): no next point then.
+  TargetSelectorConfig quiet;
+  quiet.next_for_kept_goal = false;
+  TargetSelector q(quiet);
+  ASSERT_TRUE(q.select(Vec3(0, 0, 1), Vec3::Zero(), 0.0, set, EuclidPaths{}).has_next);
+  const auto kept = q.select(Vec3(0.5, 0, 1), Vec3(1, 0, 0), 0.0, set, EuclidPaths{});
+  ASSERT_TRUE(kept.stats.kept_previous);
+  EXPECT_FALSE(kept.has_next);
   // Nothing after the goal: no next point.
   set.clusters.pop_back();
   r = sel.select(Vec3(1.2, 0, 1), Vec3(1, 0, 0), 0.0, set, EuclidPaths{});
