@@ -45,4 +45,8 @@ planner:
     cruise_speed_ratio: 0.8     # [0.01, 1]: the time allocation's cruise speed / v_max (pieces over the limits are stretched after)
     alloc_accel_ratio: 0.5      # [0.01, 1]: the time allocation's acceleration / a_max
     relax_corridor: false       # true: no trajectory inside the corridor within the limits -> the unsplit waypoints refined for the limits only, the dense map check decides
+    optimize: true              # true: trajectory optimisation first (waypoints free in their boxes, durations against jerk), used when exactly inside the corridor and the limits, else the fixed-waypoint refinement (closed-loop bench, forest seed 1: 2.52/2.65 -> 2.94/3.38 m/s stop/through)
+    opt_time_weight: 2000.0     # [1, 1e6]: rho, jerk integral per second of flight
+    opt_limit_ratio: 0.93       # [0.5, 1]: the penalties hold speed / acceleration under this fraction of the limits
+    opt_max_iterations: 60      # [1, 1000]: L-BFGS iterations
     escape_never_deeper: true   # true: escaping an inflated start never goes deeper into the layer (forest seed 1 with the seen floor and this off: sank from 0.62 to 0.39 m onto the ground at 589 s)

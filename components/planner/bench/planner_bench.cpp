@@ -3,7 +3,7 @@
 // Writes <out>/planner_bench.json and prints it.
 //
 //   planner_bench [--out DIR] [--replay DIR [--max-replans N] [--no-seen-floor]]
-//                 [--closed-loop WORLD[,WORLD...] [--seed N] [--goals N]]
+//                 [--closed-loop WORLD[,WORLD...] [--seed N] [--goals N] [--config F] [--set K=V ...]]
 //
 // --closed-loop: the local planner flies a seeded goal chain on the world's truth grid, with
 // plans ending at rest at each goal and flying through them (see benchClosedLoop).
@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "flight_replay.h"
+#include "planner_config.h"
 #include "slider/core/occupancy_query.h"
 #include "slider/core/seen_floor.h"
 #include "slider/planner/atsp.h"
@@ -267,7 +268,7 @@ nlohmann::json benchLocal() {
 // local planner's via (fly_through on). A goal counts as reached within 0.6 m
 // (goal_reached_dist_m), given up after 10 s. Measures what the local planner alone makes of
 // such a chain: mean speed, share of time below 1 m/s, speed when a goal is reached.
-nlohmann::json benchClosedLoop(const std::string& world_name, std::uint64_t seed, int n_goals) {
+nlohmann::json benchClosedLoop(const std::string& world_name, std::uint64_t seed, int n_goals, const LocalPlannerConfig& lcfg) {
   sim::World w = world_name == "forest" ? sim::makeForest(seed)
                : world_name == "open"   ? sim::makeForest(seed, 0.0)
                : world_name == "garage" ? sim::makeGarage(seed)
@@ -313,7 +314,7 @@ nlohmann::json benchClosedLoop(const std::string& world_name, std::uint64_t seed
   out["goals"] = goals.size() - 1;
   out["note"] = "truth grid inflated 0.4 m, window 30x30x8 m, replan 0.1 s, reached within 0.6 m, 10 s per goal";
   for (const bool through : {false, true}) {
-    LocalPlanner lp;
+    LocalPlanner lp(lcfg);
     PlanStart s;
     s.position_w = goals.front();
     s.yaw_rad = w.start_pose_w.yaw();
@@ -544,10 +545,12 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
 
 constexpr const char* kUsage =
     "usage: planner_bench [--out DIR] [--replay DIR [--max-replans N] [--no-seen-floor]]\n"
-    "                     [--closed-loop WORLD[,WORLD...] [--seed N] [--goals N]]\n";
+    "                     [--closed-loop WORLD[,WORLD...] [--seed N] [--goals N]\n"
+    "                      [--config PLANNER_YAML] [--set planner.local.KEY=VALUE ...]]\n";
 
 int main(int argc, char** argv) {
-  std::string out_dir = "bench_results", replay, closed_loop;
+  std::string out_dir = "bench_results", replay, closed_loop, config_file;
+  std::vector<std::string> overrides;
   std::uint64_t loop_seed = 1;
   int loop_goals = 150;
   std::size_t max_replans = 1'000'000;
@@ -574,15 +577,28 @@ int main(int argc, char** argv) {
     else if (a == "--closed-loop" && i + 1 < argc) closed_loop = argv[++i];
     else if (a == "--seed" && i + 1 < argc) loop_seed = static_cast<std::uint64_t>(count(a, argv[++i], 0, 1e15));
     else if (a == "--goals" && i + 1 < argc) loop_goals = static_cast<int>(count(a, argv[++i], 1, 1e5));
+    else if (a == "--config" && i + 1 < argc) config_file = argv[++i];
+    else if (a == "--set" && i + 1 < argc) overrides.emplace_back(argv[++i]);
     else { std::cerr << kUsage; return 2; }
     if (bad_arg) return 2;
   }
   try {
     nlohmann::json j;
     if (!closed_loop.empty()) {
+      // The local planner's configuration as the node reads it: the file's planner.limits and
+      // planner.local, then the --set overrides (every override key must be one it reads).
+      LocalPlannerConfig lcfg;
+      if (!config_file.empty()) readLocalConfig(config::Config::load(config_file).section("planner"), lcfg);
+      if (!overrides.empty()) {
+        auto over = config::Config::fromString("{}", "--set", overrides);
+        readLocalConfig(over.section("planner"), lcfg);
+        over.checkAllUsed();
+      }
       j["benchmark"] = "planner_closed_loop";
+      j["config_file"] = config_file;
+      j["overrides"] = overrides;
       std::stringstream names(closed_loop);
-      for (std::string name; std::getline(names, name, ',');) j["worlds"][name] = benchClosedLoop(name, loop_seed, loop_goals);
+      for (std::string name; std::getline(names, name, ',');) j["worlds"][name] = benchClosedLoop(name, loop_seed, loop_goals, lcfg);
     } else if (!replay.empty()) {
       j["benchmark"] = "planner_recorded";
       j["note"] = "Sel. = Planner::selectGoal, local = Planner::planSelected per replan (0.1 s of recorded time), thread CPU ms (wall: the same in wall time)";

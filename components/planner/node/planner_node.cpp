@@ -20,6 +20,7 @@
 #include "slider/node/log.h"
 #include "slider/node/context.h"
 #include "slider/planner/planner.h"
+#include "planner_config.h"
 
 namespace slider::planner {
 
@@ -58,10 +59,7 @@ class PlannerNode {
     if (sf_cfg.enabled) seen_floor_.emplace(sf_cfg);
     map_ = core::FlightEnvelopeQuery(replica_, band_min_z_, band_max_z_, seen_floor_ ? &*seen_floor_ : nullptr);
     c.get("home_file", home_file_);
-    auto lim = c.section("limits");
-    lim.get("v_max", cfg_.local.v_max, {0.1, 20.0}, "m/s");
-    lim.get("a_max", cfg_.local.a_max, {0.1, 30.0}, "m/s^2");
-    lim.get("yaw_rate_max", cfg_.local.yaw_rate_max, {0.1, 10.0}, "rad/s");
+    readLocalConfig(c, cfg_.local);
     auto sel = c.section("selection");
     sel.get("w_yaw", cfg_.selector.w_yaw, {0.0, 10.0});
     sel.get("w_direction", cfg_.selector.w_direction, {0.0, 10.0}, "s/rad");
@@ -70,17 +68,6 @@ class PlannerNode {
     sel.get("goal_reached_dist_m", cfg_.selector.goal_reached_dist_m, {0.01, 10.0}, "m");
     sel.get("goal_reached_yaw_rad", cfg_.selector.goal_reached_yaw_rad, {0.01, 3.14159}, "rad");
     sel.get("graph_attach_radius_m", paths_cfg_.attach_radius_m, {0.1, 1000.0}, "m");
-    auto loc = c.section("local");
-    loc.get("horizon_m", cfg_.local.horizon_m, {0.5, 200.0}, "m");
-    loc.get("window_margin_m", cfg_.local.window_margin_m, {0.0, 20.0}, "m");
-    loc.get("astar_resolution_m", cfg_.local.astar_resolution_m, {0.05, 2.0}, "m");
-    loc.get("corridor_max_grow_m", cfg_.local.corridor_max_grow_m, {0.1, 20.0}, "m");
-    loc.get("yaw_view_dist_m", cfg_.local.yaw_view_dist_m, {0.0, 100.0}, "m");
-    loc.get("escape_never_deeper", cfg_.local.escape_never_deeper);
-    loc.get("keep_previous_min_s", cfg_.local.keep_previous_min_s, {0.0, 10.0}, "s");
-    loc.get("cruise_speed_ratio", cfg_.local.cruise_speed_ratio, {0.01, 1.0});
-    loc.get("alloc_accel_ratio", cfg_.local.alloc_accel_ratio, {0.01, 1.0});
-    loc.get("relax_corridor", cfg_.local.relax_corridor);
     cfg_.selector.mode = mode == "greedy" ? SelectionMode::kGreedyNearest : SelectionMode::kTour;
     cfg_.selector.v_max = cfg_.local.v_max;
     cfg_.selector.yaw_rate_max = cfg_.local.yaw_rate_max;
@@ -254,7 +241,8 @@ class PlannerNode {
     st.set("planner.corridor_boxes", static_cast<std::uint64_t>(out.local.corridor_boxes));
     st.set("planner.refine_iterations", static_cast<std::uint64_t>(out.local.refine_iterations));
     if (out.local.failure != LocalFailure::kNone) st.add(std::string("planner.failed.") + toString(out.local.failure));
-    if (out.local.corridor_relaxed && out.local_success) st.add("planner.corridor_relaxed");  // flown outside the corridor, densely checked
+    if (out.local.corridor_relaxed && out.local_success) st.add("planner.corridor_relaxed");
+    if (out.local.optimized && out.local_success) st.add("planner.optimized");  // flown outside the corridor, densely checked
     out.trajectory.stamp_ns = now;
     out.trajectory.seq = seq_;
     out.status.stamp_ns = now;

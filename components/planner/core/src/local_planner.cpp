@@ -48,6 +48,11 @@ void LocalPlannerConfig::validate() const {
   if (!in(start_escape_m, 0.0, 5.0)) throw std::invalid_argument("LocalPlannerConfig.start_escape_m must be in [0, 5]");
   if (!in(corridor_slowdown, 1.0, 2.0)) throw std::invalid_argument("LocalPlannerConfig.corridor_slowdown must be in [1, 2]");
   if (!pos(min_plan_dist_m, 1.0)) throw std::invalid_argument("LocalPlannerConfig.min_plan_dist_m must be in (0, 1]");
+  if (opt_max_pieces < 1 || opt_max_pieces > 200) throw std::invalid_argument("LocalPlannerConfig.opt_max_pieces must be in [1, 200]");
+  if (!pos(opt_time_weight, 1e6)) throw std::invalid_argument("LocalPlannerConfig.opt_time_weight must be in (0, 1e6]");
+  if (!pos(opt_limit_ratio, 1.0)) throw std::invalid_argument("LocalPlannerConfig.opt_limit_ratio must be in (0, 1]");
+  if (opt_max_iterations < 1 || opt_max_iterations > 1000)
+    throw std::invalid_argument("LocalPlannerConfig.opt_max_iterations must be in [1, 1000]");
   if (!in(keep_previous_min_s, 0.0, 10.0)) throw std::invalid_argument("LocalPlannerConfig.keep_previous_min_s must be in [0, 10]");
 }
 
@@ -626,14 +631,75 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   const double v_along = std::max(0.0, start.velocity_w.dot(dir0));
   std::vector<double> T = allocate(w, v_along, cfg_.cruise_speed_ratio * cfg_.v_max,
                                    cfg_.alloc_accel_ratio * cfg_.a_max, 0.05);
+  const double vl = std::max(cfg_.v_max, speed0), al = std::max(cfg_.a_max, start.acceleration_w.norm());
+  // Piece k outside its box (boxes[box_of[k]]), sampled every check_dt_s.
+  auto outside = [&](const std::vector<PolyPiece>& p, const std::vector<int>& box_of) {
+    std::vector<std::size_t> bad;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const Aabb& b = boxes[static_cast<std::size_t>(box_of[k])];
+      const Aabb bt{b.min - Vec3::Constant(1e-6), b.max - Vec3::Constant(-1e-6)};
+      for (double t = 0.0;; t += cfg_.check_dt_s) {
+        const double tt = std::min(t, p[k].duration_s);
+        if (!bt.contains(pieceEval(p[k], tt, 0))) { bad.push_back(k); break; }
+        if (tt >= p[k].duration_s) break;
+      }
+    }
+    return bad;
+  };
+  // Per piece max(peak speed / vl, sqrt(peak acceleration / al)): > 1 is over the limits.
+  auto limitRatio = [&](const PolyPiece& pc) {
+    double pv = 0.0, pa = 0.0;
+    for (double t = 0.0;; t += cfg_.check_dt_s) {
+      const double tt = std::min(t, pc.duration_s);
+      pv = std::max(pv, pieceEval(pc, tt, 1).norm());
+      pa = std::max(pa, pieceEval(pc, tt, 2).norm());
+      if (tt >= pc.duration_s) break;
+    }
+    return std::max(pv / vl, std::sqrt(pa / al));
+  };
+  std::vector<PolyPiece> pcs;
+  bool ok = false, left_corridor = false;
+  int it = 0;
+  // Optimisation: the inner waypoints move inside their boxes (the via stays) and the
+  // durations shrink against the jerk, under soft box / limit penalties; the result is used
+  // when it is exactly inside the boxes and the limits, else the refinement below runs.
+  if (cfg_.optimize && boxes.size() <= static_cast<std::size_t>(cfg_.opt_max_pieces)) {
+    std::vector<Vec3> wo = w;
+    std::vector<double> To = T;
+    std::vector<bool> fixed(w.size(), false);
+    for (std::size_t k = 0; via != nullptr && k < w.size(); ++k) fixed[k] = (w[k] - *via).norm() < 1e-9;
+    CorridorOptConfig oc;
+    oc.v_max = vl;
+    oc.a_max = al;
+    oc.time_weight = cfg_.opt_time_weight;
+    oc.limit_ratio = cfg_.opt_limit_ratio;
+    oc.max_iterations = cfg_.opt_max_iterations;
+    CorridorOptStats os;
+    std::vector<int> ident(boxes.size());
+    for (std::size_t k = 0; k < boxes.size(); ++k) ident[k] = static_cast<int>(k);
+    try {
+      if (optimizeInCorridor(boxes, wo, To, start.velocity_w, start.acceleration_w, fixed, oc, &os)) {
+        std::vector<PolyPiece> po = solveMinJerk(wo, To, start.velocity_w, start.acceleration_w, Vec3::Zero(), Vec3::Zero());
+        bool within = outside(po, ident).empty();
+        for (std::size_t k = 0; within && k < po.size(); ++k) within = limitRatio(po[k]) <= 1.0;
+        if (within) {
+          pcs = std::move(po);
+          w = std::move(wo);
+          T = std::move(To);
+          ok = true;
+        }
+      }
+    } catch (const std::exception&) {
+      // degenerate system: the refinement below decides
+    }
+    res.stats.opt_iterations = os.iterations;
+    res.stats.optimized = ok;
+  }
   // Refinement: pieces leaving their box are split (contain), pieces over the limits are
   // stretched. Without contain only the limits are enforced and the dense check below is the
   // safety test (the corridor is how a trajectory is found, the dense check what it must pass).
   const std::vector<Vec3> w0 = w;
   const std::vector<double> T0 = T;
-  std::vector<PolyPiece> pcs;
-  bool ok = false, left_corridor = false;
-  int it = 0;
   auto refine = [&](bool contain) {
     w = w0;
     T = T0;
@@ -646,14 +712,7 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
       } catch (const std::exception&) {
         break;  // degenerate system: reported as kTrajectoryFailed below
       }
-      // Corridor containment per piece.
-      std::vector<std::size_t> bad;
-      for (std::size_t k = 0; contain && k < pcs.size(); ++k) {
-        const Aabb& b = boxes[static_cast<std::size_t>(box_of[k])];
-        const Aabb bt{b.min - Vec3::Constant(1e-6), b.max + Vec3::Constant(1e-6)};
-        for (double t = 0.0; t <= pcs[k].duration_s; t += cfg_.check_dt_s)
-          if (!bt.contains(pieceEval(pcs[k], t, 0))) { bad.push_back(k); break; }
-      }
+      const std::vector<std::size_t> bad = contain ? outside(pcs, box_of) : std::vector<std::size_t>{};
       left_corridor = !bad.empty();
       if (!bad.empty() && pcs.size() + bad.size() <= 80) {
         for (auto kit = bad.rbegin(); kit != bad.rend(); ++kit) {
@@ -669,18 +728,10 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
       }
       if (!bad.empty()) break;
       // Limits per piece: stretch only the pieces that exceed them (and their neighbours a bit).
-      const double vl = std::max(cfg_.v_max, speed0), al = std::max(cfg_.a_max, start.acceleration_w.norm());
       std::vector<double> scale(pcs.size(), 1.0);
       bool over = false;
       for (std::size_t k = 0; k < pcs.size(); ++k) {
-        double pv = 0.0, pa = 0.0;
-        for (double t = 0.0;; t += cfg_.check_dt_s) {
-          const double tt = std::min(t, pcs[k].duration_s);
-          pv = std::max(pv, pieceEval(pcs[k], tt, 1).norm());
-          pa = std::max(pa, pieceEval(pcs[k], tt, 2).norm());
-          if (tt >= pcs[k].duration_s) break;
-        }
-        const double r = std::max(pv / vl, std::sqrt(pa / al));
+        const double r = limitRatio(pcs[k]);
         if (r > 1.0) {
           over = true;
           const double f = std::clamp(r * 1.05, 1.05, 1.6);
@@ -693,7 +744,7 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
       for (std::size_t k = 0; k < T.size(); ++k) T[k] *= scale[k];
     }
   };
-  refine(true);
+  if (!ok) refine(true);
   if (!ok && cfg_.relax_corridor) {
     const int rounds = it;
     refine(false);

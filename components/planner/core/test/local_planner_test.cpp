@@ -766,3 +766,87 @@ TEST(LocalPlanner, AnUnusableViaEndsThePlanThereOrIsIgnored) {
   const Vec3 bad(std::nan(""), 0, 1);
   EXPECT_THROW(lp.plan(s, ref, 0.0, open, 0, nullptr, &bad), std::invalid_argument);
 }
+
+namespace {
+core::Aabb box(const Vec3& lo, const Vec3& hi) { return core::Aabb{lo, hi}; }
+}  // namespace
+
+TEST(CorridorOpt, GradientMatchesFiniteDifferences) {
+  // An L through two boxes, fast start: box, speed and acceleration penalties are all active.
+  const std::vector<core::Aabb> boxes{box(Vec3(-0.5, -0.5, 0.5), Vec3(4.5, 0.5, 1.5)),
+                                      box(Vec3(3.5, -0.5, 0.5), Vec3(4.5, 5.0, 1.5)),
+                                      box(Vec3(3.0, 3.0, 0.5), Vec3(4.5, 6.0, 1.5))};
+  std::vector<Vec3> w{Vec3(0, 0, 1), Vec3(4.2, 0.3, 1.1), Vec3(4.0, 3.5, 0.9), Vec3(3.8, 5.5, 1.0)};
+  std::vector<double> T{0.9, 0.8, 0.6};
+  const Vec3 v0(4.8, 0.5, 0), a0(0, 2, 0);
+  CorridorOptConfig cfg;
+  cfg.penalty_weight = 1e3;
+  std::vector<Vec3> gw, gw2;
+  std::vector<double> gT, gT2;
+  const double J = corridorCost(boxes, w, T, v0, a0, cfg, gw, gT);
+  ASSERT_TRUE(std::isfinite(J));
+  const double h = 1e-6;
+  for (std::size_t m = 1; m + 1 < w.size(); ++m)
+    for (int ax = 0; ax < 3; ++ax) {
+      auto wp = w, wm = w;
+      wp[m][ax] += h;
+      wm[m][ax] -= h;
+      const double fd = (corridorCost(boxes, wp, T, v0, a0, cfg, gw2, gT2) - corridorCost(boxes, wm, T, v0, a0, cfg, gw2, gT2)) / (2 * h);
+      EXPECT_NEAR(gw[m][ax], fd, 1e-4 * std::max(1.0, std::abs(fd))) << "waypoint " << m << " axis " << ax;
+    }
+  for (std::size_t i = 0; i < T.size(); ++i) {
+    auto Tp = T, Tm = T;
+    Tp[i] += h;
+    Tm[i] -= h;
+    const double fd = (corridorCost(boxes, w, Tp, v0, a0, cfg, gw2, gT2) - corridorCost(boxes, w, Tm, v0, a0, cfg, gw2, gT2)) / (2 * h);
+    EXPECT_NEAR(gT[i], fd, 1e-4 * std::max(1.0, std::abs(fd))) << "duration " << i;
+  }
+  EXPECT_THROW(corridorCost(boxes, w, {1.0}, v0, a0, cfg, gw, gT), std::invalid_argument);
+}
+
+TEST(CorridorOpt, FreeWaypointsCutTheCornerFasterThanFixedOnes) {
+  // Around a wall: the fixed-waypoint refinement and the optimiser plan the same problem.
+  TestGrid g(Vec3(-10, -10, -2), Vec3(20, 20, 6), 0.1);
+  for (double x = -1.0; x <= 5.0; x += 0.1)
+    for (double z = -2.0; z <= 6.0; z += 0.1) g.setOccupied(Vec3(x, 2.0, z));
+  g.inflate(0.3);
+  g.setWindow(Vec3(2, 2, 1), Vec3(15, 15, 3));
+  PlanStart s;
+  s.position_w = Vec3(0, 0, 1);
+  s.velocity_w = Vec3(2, 0, 0);
+  const std::vector<Vec3> ref{s.position_w, Vec3(7, 0, 1), Vec3(7, 5, 1), Vec3(1, 5, 1)};
+  LocalPlannerConfig fixed_cfg;
+  fixed_cfg.optimize = false;
+  const LocalPlanResult fixed = LocalPlanner(fixed_cfg).plan(s, ref, 0.0, g, 0);
+  const LocalPlanResult opt = LocalPlanner().plan(s, ref, 0.0, g, 0);
+  ASSERT_TRUE(fixed.success) << fixed.stats.detail;
+  ASSERT_TRUE(opt.success) << opt.stats.detail;
+  EXPECT_FALSE(fixed.stats.optimized);
+  EXPECT_TRUE(opt.stats.optimized);
+  EXPECT_GT(opt.stats.opt_iterations, 0);
+  const DenseResult d = denseCheck(opt.trajectory, g);
+  EXPECT_FALSE(d.collision);
+  EXPECT_LE(d.vmax, 5.0 * (1 + 1e-3));
+  EXPECT_LE(d.amax, 5.0 * (1 + 1e-3));
+  const auto end = opt.trajectory.evaluateLocal(opt.trajectory.duration());
+  EXPECT_LT((end.position - opt.local_goal_w).norm(), 1e-6);
+  EXPECT_LT(end.velocity.norm(), 1e-6);
+  std::cout << "fixed " << fixed.trajectory.duration() << " s, optimised " << opt.trajectory.duration() << " s ("
+            << opt.stats.opt_iterations << " iterations)\n";
+  EXPECT_LT(opt.trajectory.duration(), 0.9 * fixed.trajectory.duration());
+}
+
+TEST(CorridorOpt, KeepsFixedWaypointsAndRejectsBadInput) {
+  const std::vector<core::Aabb> boxes{box(Vec3(-1, -1, 0), Vec3(3, 1, 2)), box(Vec3(1, -1, 0), Vec3(3, 4, 2))};
+  std::vector<Vec3> w{Vec3(0, 0, 1), Vec3(2, 0, 1), Vec3(2, 3, 1)};
+  std::vector<double> T{1.5, 1.5};
+  std::vector<Vec3> w_free = w;
+  std::vector<double> T_free = T;
+  ASSERT_TRUE(optimizeInCorridor(boxes, w, T, Vec3::Zero(), Vec3::Zero(), {false, true, false}, CorridorOptConfig{}));
+  EXPECT_EQ(w[1], Vec3(2, 0, 1));
+  ASSERT_TRUE(optimizeInCorridor(boxes, w_free, T_free, Vec3::Zero(), Vec3::Zero(), {false, false, false}, CorridorOptConfig{}));
+  EXPECT_GT((w_free[1] - Vec3(2, 0, 1)).norm(), 0.05);  // the corner waypoint moved
+  EXPECT_LT(T_free[0] + T_free[1], 3.0);                 // and the flight got shorter
+  EXPECT_THROW(optimizeInCorridor(boxes, w, T, Vec3::Zero(), Vec3::Zero(), {false, false}, CorridorOptConfig{}),
+               std::invalid_argument);
+}

@@ -12,6 +12,7 @@
 #include "slider/core/geometry.h"
 #include "slider/core/occupancy_query.h"
 #include "slider/core/trajectory.h"
+#include "slider/planner/min_jerk.h"
 
 namespace slider::planner {
 
@@ -36,6 +37,14 @@ struct LocalPlannerConfig {
   // true: when no trajectory inside the corridor is found within the limits, the unsplit
   // waypoints are refined for the limits only and the dense map check decides.
   bool relax_corridor = false;
+  // Trajectory optimisation first (min_jerk.h optimizeInCorridor): inner waypoints free in
+  // their boxes, durations traded against jerk; used when exactly inside the boxes and the
+  // limits, else the fixed-waypoint refinement runs. Up to opt_max_pieces boxes.
+  bool optimize = true;
+  int opt_max_pieces = 24;           // [1, 200]
+  double opt_time_weight = 2000.0;   // rho, (0, 1e6]: jerk integral per second of flight
+  double opt_limit_ratio = 0.93;     // the penalties keep speed / acceleration under this fraction of the limits, (0, 1]
+  int opt_max_iterations = 60;       // L-BFGS iterations, [1, 1000]
   double check_dt_s = 0.01;          // dense check step (s), (0, 0.1]
   double yaw_view_dist_m = 3.0;      // within this remaining distance yaw turns to the goal yaw (m), [0, 100]
   // true: while escaping from an inflated start the trajectory may not go deeper into the
@@ -84,6 +93,8 @@ struct LocalPlanStats {
   int corridor_boxes = 0;
   int refine_iterations = 0;
   bool corridor_relaxed = false;     // no trajectory inside the corridor: one within the limits, checked densely
+  bool optimized = false;            // the trajectory is the optimiser's (free waypoints), not the refinement's
+  int opt_iterations = 0;            // L-BFGS iterations run (0: not tried)
   int pieces = 0;
   double max_speed = 0.0, max_accel = 0.0, max_yaw_rate = 0.0;   // of the returned trajectory
   LocalFailure failure = LocalFailure::kNone;
@@ -164,11 +175,5 @@ class LocalPlanner {
  private:
   LocalPlannerConfig cfg_;
 };
-
-// Minimum-jerk piecewise quintic through fixed waypoints w[0..M] with durations T[0..M-1],
-// start state (p = w[0], v0, a0) and end state (p = w[M], v1, a1); derivatives up to snap are
-// continuous at inner waypoints. Returns the pieces (yaw coefficients zero).
-std::vector<core::PolyPiece> solveMinJerk(const std::vector<Vec3>& w, const std::vector<double>& T,
-                                          const Vec3& v0, const Vec3& a0, const Vec3& v1, const Vec3& a1);
 
 }  // namespace slider::planner
