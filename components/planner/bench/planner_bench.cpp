@@ -312,8 +312,13 @@ nlohmann::json benchClosedLoop(const std::string& world_name, std::uint64_t seed
   out["world"] = world_name;
   out["seed"] = seed;
   out["goals"] = goals.size() - 1;
-  out["note"] = "truth grid inflated 0.4 m, window 30x30x8 m, replan 0.1 s, reached within 0.6 m, 10 s per goal";
-  for (const bool through : {false, true}) {
+  out["note"] = "truth grid inflated 0.4 m, window 30x30x8 m, replan 0.1 s, reached within 0.6 m (switch: 4 m), 10 s per goal";
+  // stop: each plan ends at rest at its goal, reached at 0.6 m; through: the goal is the via on
+  // the way to the next one; switch: plans end at rest at the goal, but the next goal replaces
+  // it 4 m before (as a mission's frontier goals vanish when their cluster is seen).
+  for (const std::string mode : {"stop", "through", "switch"}) {
+    const bool through = mode == "through";
+    const double reach_m = mode == "switch" ? 4.0 : 0.6;
     LocalPlanner lp(lcfg);
     PlanStart s;
     s.position_w = goals.front();
@@ -323,6 +328,7 @@ nlohmann::json benchClosedLoop(const std::string& world_name, std::uint64_t seed
     double flown = 0.0, t = 0.0, slow_s = 0.0, v_reach = 0.0, vmax = 0.0, amax = 0.0;
     int reached = 0, given_up = 0, plans = 0, failed = 0, collisions = 0;
     std::vector<double> cpu;
+    std::map<std::string, int> fail_kinds;
     for (std::size_t gi = 1; gi < goals.size(); ++gi) {
       const Vec3 goal = goals[gi];
       bool ok = false;
@@ -335,6 +341,12 @@ nlohmann::json benchClosedLoop(const std::string& world_name, std::uint64_t seed
         cpu.push_back(cpuMs() - c0);
         ++plans;
         failed += !r.success;
+        if (!r.success) {
+          const std::string& dt = r.stats.detail;
+          ++fail_kinds[std::string(toString(r.stats.failure)) +
+                       (dt.find("last: left the corridor") != std::string::npos ? " (left the corridor)"
+                        : dt.find("last: over the limits") != std::string::npos ? " (over the limits)" : "")];
+        }
         cur = r.trajectory;
         for (int k = 1; k <= 10; ++k) {  // fly 0.1 s, checked every 10 ms against the truth
           const auto st = cur.evaluate(now + core::fromSec(0.01 * k));
@@ -348,7 +360,7 @@ nlohmann::json benchClosedLoop(const std::string& world_name, std::uint64_t seed
         flown += (s.position_w - p0).norm();
         t += 0.1;
         if (s.velocity_w.norm() < 1.0) slow_s += 0.1;
-        if ((s.position_w - goal).norm() < 0.6) {
+        if ((s.position_w - goal).norm() < reach_m) {
           ok = true;
           v_reach += s.velocity_w.norm();
           break;
@@ -366,11 +378,12 @@ nlohmann::json benchClosedLoop(const std::string& world_name, std::uint64_t seed
     m["time_below_1mps"] = t > 0 ? slow_s / t : 0.0;
     m["speed_at_reach_mps"] = reached ? v_reach / reached : 0.0;
     m["failed_plans"] = plans ? static_cast<double>(failed) / plans : 0.0;
+    m["failures"] = fail_kinds;
     m["collision_samples"] = collisions;
     m["max_speed_mps"] = vmax;
     m["max_accel_mps2"] = amax;
     m["cpu"] = summary(cpu);
-    out[through ? "through" : "stop"] = m;
+    out[mode] = m;
   }
   return out;
 }

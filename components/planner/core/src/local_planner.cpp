@@ -49,6 +49,7 @@ void LocalPlannerConfig::validate() const {
   if (!in(corridor_slowdown, 1.0, 2.0)) throw std::invalid_argument("LocalPlannerConfig.corridor_slowdown must be in [1, 2]");
   if (!pos(min_plan_dist_m, 1.0)) throw std::invalid_argument("LocalPlannerConfig.min_plan_dist_m must be in (0, 1]");
   if (opt_max_pieces < 1 || opt_max_pieces > 200) throw std::invalid_argument("LocalPlannerConfig.opt_max_pieces must be in [1, 200]");
+
   if (!pos(opt_time_weight, 1e6)) throw std::invalid_argument("LocalPlannerConfig.opt_time_weight must be in (0, 1e6]");
   if (!pos(opt_limit_ratio, 1.0)) throw std::invalid_argument("LocalPlannerConfig.opt_limit_ratio must be in (0, 1]");
   if (opt_max_iterations < 1 || opt_max_iterations > 1000)
@@ -565,6 +566,7 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   }
   // A goal inside (or touching) the inflated layer: walk back toward the start to a point
   // whose A* cell is free.
+  const Vec3 lg_wanted = lg;
   if (!cellFree(lg)) {
     const Vec3 to_start = start.position_w - lg;
     const double len = to_start.norm();
@@ -579,7 +581,10 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   std::vector<Vec3> guide;
   if ((lg - start.position_w).norm() < cfg_.min_plan_dist_m) {
     guide = {start.position_w, lg};
-    res.stats.guide_reached_goal = true;
+    // At the local goal, or walked back from it all the way to the start: no progress is
+    // possible (forest seed 2, session 10: a goal under the seen floor held the robot still
+    // for the whole 8 s progress timeout, 8 times in 900 s, as a "successful" hold).
+    res.stats.guide_reached_goal = (lg_wanted - start.position_w).norm() < cfg_.min_plan_dist_m;
     res.stats.guide_points = 2;
   } else if (via != nullptr) {
     // To the via and on from it: the via is a guide point, so a waypoint of the trajectory.
@@ -664,8 +669,12 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   // durations shrink against the jerk, under soft box / limit penalties; the result is used
   // when it is exactly inside the boxes and the limits, else the refinement below runs.
   if (cfg_.optimize && boxes.size() <= static_cast<std::size_t>(cfg_.opt_max_pieces)) {
+    // One piece per box (cutting the first box into 2 or 3 pieces, room to brake or turn, was
+    // slower on the closed-loop bench: forest switch 3.86 -> 3.62 / 3.48 m/s).
     std::vector<Vec3> wo = w;
     std::vector<double> To = T;
+    std::vector<int> box_of_o(boxes.size());
+    for (std::size_t k = 0; k < boxes.size(); ++k) box_of_o[k] = static_cast<int>(k);
     std::vector<bool> fixed(w.size(), false);
     for (std::size_t k = 0; via != nullptr && k < w.size(); ++k) fixed[k] = (w[k] - *via).norm() < 1e-9;
     CorridorOptConfig oc;
@@ -675,12 +684,10 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
     oc.limit_ratio = cfg_.opt_limit_ratio;
     oc.max_iterations = cfg_.opt_max_iterations;
     CorridorOptStats os;
-    std::vector<int> ident(boxes.size());
-    for (std::size_t k = 0; k < boxes.size(); ++k) ident[k] = static_cast<int>(k);
     try {
       if (optimizeInCorridor(boxes, wo, To, start.velocity_w, start.acceleration_w, fixed, oc, &os)) {
         std::vector<PolyPiece> po = solveMinJerk(wo, To, start.velocity_w, start.acceleration_w, Vec3::Zero(), Vec3::Zero());
-        bool within = outside(po, ident).empty();
+        bool within = outside(po, box_of_o).empty();
         for (std::size_t k = 0; within && k < po.size(); ++k) within = limitRatio(po[k]) <= 1.0;
         if (within) {
           pcs = std::move(po);

@@ -771,6 +771,26 @@ namespace {
 core::Aabb box(const Vec3& lo, const Vec3& hi) { return core::Aabb{lo, hi}; }
 }  // namespace
 
+TEST(LocalPlanner, AGoalWalkedBackToTheStartIsNoProgressNotASuccessfulHold) {
+  // The goal lies inside a block that starts just ahead of the robot: walking the local goal
+  // back toward the start finds no free cell before the start itself.
+  TestGrid g = openGrid();
+  g.addBox(Vec3(0.55, -2, 0), Vec3(6, 2, 3));
+  g.inflate(0.3);
+  g.setWindow(Vec3(0, 0, 1), Vec3(15, 15, 3));
+  LocalPlanner lp;
+  PlanStart s;
+  s.position_w = Vec3(0, 0, 1);
+  ASSERT_FALSE(g.isInflated(s.position_w));
+  const LocalPlanResult r = lp.plan(s, {s.position_w, Vec3(3.03, 0, 1)}, 0.0, g, 0);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.stats.failure, LocalFailure::kNoGuidePath) << r.stats.detail;
+  EXPECT_LT(denseCheck(r.trajectory, g).vmax, 1e-9);  // it holds where it is
+  // At the goal itself the hold is a success.
+  const LocalPlanResult at = lp.plan(s, {s.position_w, s.position_w + Vec3(0.01, 0, 0)}, 0.0, g, 0);
+  EXPECT_TRUE(at.success) << at.stats.detail;
+}
+
 TEST(CorridorOpt, GradientMatchesFiniteDifferences) {
   // An L through two boxes, fast start: box, speed and acceleration penalties are all active.
   const std::vector<core::Aabb> boxes{box(Vec3(-0.5, -0.5, 0.5), Vec3(4.5, 0.5, 1.5)),
