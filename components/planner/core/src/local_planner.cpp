@@ -49,7 +49,6 @@ void LocalPlannerConfig::validate() const {
   if (!in(corridor_slowdown, 1.0, 2.0)) throw std::invalid_argument("LocalPlannerConfig.corridor_slowdown must be in [1, 2]");
   if (!pos(min_plan_dist_m, 1.0)) throw std::invalid_argument("LocalPlannerConfig.min_plan_dist_m must be in (0, 1]");
   if (opt_max_pieces < 1 || opt_max_pieces > 200) throw std::invalid_argument("LocalPlannerConfig.opt_max_pieces must be in [1, 200]");
-
   if (!pos(opt_time_weight, 1e6)) throw std::invalid_argument("LocalPlannerConfig.opt_time_weight must be in (0, 1e6]");
   if (!pos(opt_limit_ratio, 1.0)) throw std::invalid_argument("LocalPlannerConfig.opt_limit_ratio must be in (0, 1]");
   if (opt_max_iterations < 1 || opt_max_iterations > 1000)
@@ -642,7 +641,7 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
     std::vector<std::size_t> bad;
     for (std::size_t k = 0; k < p.size(); ++k) {
       const Aabb& b = boxes[static_cast<std::size_t>(box_of[k])];
-      const Aabb bt{b.min - Vec3::Constant(1e-6), b.max - Vec3::Constant(-1e-6)};
+      const Aabb bt{b.min - Vec3::Constant(1e-6), b.max + Vec3::Constant(1e-6)};
       for (double t = 0.0;; t += cfg_.check_dt_s) {
         const double tt = std::min(t, p[k].duration_s);
         if (!bt.contains(pieceEval(p[k], tt, 0))) { bad.push_back(k); break; }

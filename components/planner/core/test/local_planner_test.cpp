@@ -378,6 +378,15 @@ TEST(LocalPlanner, BadInputRejected) {
   bad = {};
   bad.check_dt_s = 0.0;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad = {};
+  bad.opt_time_weight = std::nan("");
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad = {};
+  bad.opt_limit_ratio = 1.5;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad = {};
+  bad.opt_max_iterations = 0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
 // ---- SeenFloor and the flight envelope -------------------------------------------------
