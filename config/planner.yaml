@@ -6,7 +6,7 @@ planner:
   max_stuck_replans: 10         # replans, [1, 1000]: consecutive stuck replans before a goal is abandoned
   progress_timeout_s: 8.0       # s, [0, 600]: no approach by progress_min_m for this long -> goal abandoned (0 = off)
   progress_min_m: 0.5           # m, [0.01, 10]
-  fly_through: false            # true: reference goes on past the goal to what the tour visits next, the goal is passed through (the local via); forest seeds 1-4, session 9 (the via alone): 1069.2 +- 112.9 s vs 1099.2 +- 73.1 s without, within the seeds spread; with the next-point change seed 1 took 1295.9 s ; session 10 with the optimisation, seeds 1-2: 817.9 / 956.9 s vs 839.9 / 881.9 s (docs/results.md): off
+  fly_through: false            # true: reference goes on past the goal to what the tour visits next, the goal is passed through (the local via); forest seeds 1-4, session 9 (the via alone): 1069.2 +- 112.9 s vs 1099.2 +- 73.1 s without, within the seeds spread; with the next-point change seed 1 took 1295.9 s; session 10 with the optimisation, seeds 1-2: 817.9 / 956.9 s vs 839.9 / 881.9 s (docs/results.md): off
   flight_band:                  # robot-centre height band (m, world z): the planner treats space outside it as obstacle
     min_z_m: -10000.0           # m, [-1e4, 1e4]: off by default; garage and campus scenarios set 0.5 (the LiDAR, -7 deg, does not see the floor under the robot: garage seed 1 sank to z 0.18 m without it)
     max_z_m: 10000.0            # m, > min_z_m
