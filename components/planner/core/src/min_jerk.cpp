@@ -237,6 +237,7 @@ bool optimizeInCorridor(const std::vector<core::Aabb>& boxes, std::vector<Vec3>&
     const Vec3& q = w[static_cast<std::size_t>(m)];
     for (int k = 0; k < 3; ++k)
       if (lo[k] > hi[k] || q[k] < lo[k] || q[k] > hi[k]) lo[k] = hi[k] = q[k];  // this axis stays
+    // (a waypoint on the overlap's face starts where sin' = 0: it can still move on the other axes)
     free_pts.push_back({m, 0.5 * (lo + hi), 0.5 * (hi - lo)});
   }
   const int nq = 3 * static_cast<int>(free_pts.size()), n = nq + M;
@@ -250,8 +251,7 @@ bool optimizeInCorridor(const std::vector<core::Aabb>& boxes, std::vector<Vec3>&
   for (int i = 0; i < M; ++i) x[nq + i] = std::log(std::max(T[static_cast<std::size_t>(i)], cfg.min_duration_s));
   const double log_min = std::log(cfg.min_duration_s), log_max = std::log(1e3);
 
-  CorridorOptConfig pcfg = cfg;
-  CorridorCost cost(boxes, v0, a0, pcfg);
+  CorridorCost cost(boxes, v0, a0, cfg);
   std::vector<Vec3> wx = w, gw;
   std::vector<double> Tx(T.size()), gT;
   int evaluations = 0;
