@@ -581,8 +581,8 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   if ((lg - start.position_w).norm() < cfg_.min_plan_dist_m) {
     guide = {start.position_w, lg};
     // At the local goal, or walked back from it all the way to the start: no progress is
-    // possible (forest seed 2, session 10: a goal under the seen floor held the robot still
-    // for the whole 8 s progress timeout, 8 times in 900 s, as a "successful" hold).
+    // possible (forest seed 2, session 10: such a goal held the robot still
+    // for the whole 8 s progress timeout, 95 s of 900 s in all, as a "successful" hold).
     res.stats.guide_reached_goal = (lg_wanted - start.position_w).norm() < cfg_.min_plan_dist_m;
     res.stats.guide_points = 2;
   } else if (via != nullptr) {
