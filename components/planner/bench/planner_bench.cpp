@@ -6,7 +6,8 @@
 //                 [--closed-loop WORLD[,WORLD...] [--seed N] [--goals N] [--config F] [--set K=V ...]]
 //
 // --closed-loop: the local planner flies a seeded goal chain on the world's truth grid, with
-// plans ending at rest at each goal and flying through them (see benchClosedLoop).
+// plans ending at rest at each goal, flying through them, and giving each up 4 m before it
+// (see benchClosedLoop); --config / --set: the planner YAML's limits and local sections.
 //
 // --replay DIR: recorded situations of a simulator flight (slider_record, see
 // scripts/record_flights.sh) instead of the synthetic ones. The viewpoint clusters and the
