@@ -100,7 +100,7 @@ namespace {
 class CorridorCost {
  public:
   CorridorCost(const std::vector<core::Aabb>& boxes, const Vec3& v0, const Vec3& a0, const CorridorOptConfig& cfg)
-      : boxes_(boxes), v0_(v0), a0_(a0), cfg_(cfg), sys_(static_cast<int>(boxes.size())) {
+      : v0_(v0), a0_(a0), cfg_(cfg), sys_(static_cast<int>(boxes.size())) {
     for (const auto& b : boxes) {
       core::Aabb s{b.min + Vec3::Constant(cfg.box_margin_m), b.max - Vec3::Constant(cfg.box_margin_m)};
       for (int k = 0; k < 3; ++k)
@@ -200,8 +200,7 @@ class CorridorCost {
   }
 
  private:
-  const std::vector<core::Aabb>& boxes_;
-  std::vector<core::Aabb> shrunk_;
+  std::vector<core::Aabb> shrunk_;  // the boxes shrunk by the margin
   Vec3 v0_, a0_;
   const CorridorOptConfig& cfg_;
   MinJerkSystem sys_;
