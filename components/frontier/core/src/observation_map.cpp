@@ -1,6 +1,7 @@
 #include "slider/frontier/observation_map.h"
 
 #include <algorithm>
+#include <new>
 
 namespace slider::frontier {
 
@@ -19,82 +20,162 @@ VoxelKey ObservationMap::voxelKey(VoxelKey block_key, int bit) {
   return VoxelGridSpec::pack(core::Vec3i(4 * b.x() + (bit & 3), 4 * b.y() + ((bit >> 2) & 3), 4 * b.z() + ((bit >> 4) & 3)));
 }
 
+namespace {
+// splitmix64's finaliser: packed voxel coordinates differ in few low bits per axis.
+std::size_t mix(std::uint64_t x) {
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ULL;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebULL;
+  x ^= x >> 31;
+  return static_cast<std::size_t>(x);
+}
+// Heap bytes of one allocation of n bytes: glibc's 8-byte header, rounded up to 16.
+std::size_t allocBytes(std::size_t n) { return n == 0 ? 0 : (n + 8 + 15) / 16 * 16; }
+constexpr std::uint32_t kBlockVoxels = 64;
+}  // namespace
+
+ObservationMap::ObservationMap(ObservationMap&& o) noexcept
+    : slots_(std::move(o.slots_)), blocks_(std::exchange(o.blocks_, 0)), size_(std::exchange(o.size_, 0)) {
+  o.slots_.clear();
+}
+
+ObservationMap& ObservationMap::operator=(ObservationMap&& o) noexcept {
+  if (this != &o) {
+    for (Slot& s : slots_) freeBlock(s.block);
+    slots_ = std::move(o.slots_);
+    o.slots_.clear();
+    blocks_ = std::exchange(o.blocks_, 0);
+    size_ = std::exchange(o.size_, 0);
+  }
+  return *this;
+}
+
+ObservationMap::~ObservationMap() {
+  for (Slot& s : slots_) freeBlock(s.block);
+}
+
+ObservationMap::Block* ObservationMap::allocBlock(std::uint32_t capacity) {
+  void* mem = ::operator new(sizeof(Block) + capacity * sizeof(ObsVoxel));
+  Block* b = new (mem) Block{};
+  b->capacity = capacity;
+  return b;
+}
+
+void ObservationMap::freeBlock(Block* b) {
+  if (b == nullptr) return;
+  b->~Block();
+  ::operator delete(static_cast<void*>(b));
+}
+
+std::size_t ObservationMap::slotOf(VoxelKey block_key) const {
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t i = mix(block_key) & mask;; i = (i + 1) & mask)
+    if (slots_[i].block == nullptr || slots_[i].key == block_key) return i;
+}
+
+void ObservationMap::rehash(std::size_t slot_count) {
+  std::vector<Slot> old(slot_count);
+  old.swap(slots_);
+  for (const Slot& s : old)
+    if (s.block != nullptr) slots_[slotOf(s.key)] = s;
+}
+
 ObsVoxel* ObservationMap::find(VoxelKey key) {
   return const_cast<ObsVoxel*>(static_cast<const ObservationMap*>(this)->find(key));
 }
 
 const ObsVoxel* ObservationMap::find(VoxelKey key) const {
-  const auto it = blocks_.find(blockKey(key));
-  if (it == blocks_.end()) return nullptr;
+  if (slots_.empty()) return nullptr;
+  const Block* b = slots_[slotOf(blockKey(key))].block;
+  if (b == nullptr) return nullptr;
   const int bit = bitOf(key);
-  const std::uint64_t m = it->second.mask;
-  if ((m >> bit & 1U) == 0) return nullptr;
-  return &it->second.voxels[static_cast<std::size_t>(rank(m, bit))];
+  if ((b->mask >> bit & 1U) == 0) return nullptr;
+  return b->voxels() + rank(b->mask, bit);
 }
 
 std::pair<ObsVoxel*, bool> ObservationMap::emplace(VoxelKey key) {
-  Block& b = blocks_[blockKey(key)];
+  const VoxelKey bkey = blockKey(key);
+  if (4 * (blocks_ + 1) > 3 * slots_.size()) rehash(slots_.empty() ? 16 : 2 * slots_.size());
+  Slot& s = slots_[slotOf(bkey)];
+  if (s.block == nullptr) {
+    s.key = bkey;
+    s.block = allocBlock(4);
+    ++blocks_;
+  }
+  Block* b = s.block;
   const int bit = bitOf(key);
-  const auto r = static_cast<std::size_t>(rank(b.mask, bit));
-  if ((b.mask >> bit & 1U) != 0) return {&b.voxels[r], false};
-  b.mask |= std::uint64_t{1} << bit;
-  ++size_;
+  const auto r = static_cast<std::size_t>(rank(b->mask, bit));
+  if ((b->mask >> bit & 1U) != 0) return {b->voxels() + r, false};
+  const auto n = static_cast<std::size_t>(std::popcount(b->mask));
   // Grow by 4 voxels, not by doubling: a block holds at most 64 and most hold 10-30 (surfaces),
   // so doubling left a quarter of the map's bytes unused on average.
-  if (b.voxels.size() == b.voxels.capacity()) b.voxels.reserve(std::min<std::size_t>(b.voxels.size() + 4, 64));
-  auto it = b.voxels.insert(b.voxels.begin() + static_cast<std::ptrdiff_t>(r), ObsVoxel{});
-  return {&*it, true};
+  if (n == b->capacity) {
+    Block* g = allocBlock(std::min<std::uint32_t>(b->capacity + 4, kBlockVoxels));
+    g->mask = b->mask;
+    std::copy_n(b->voxels(), n, g->voxels());
+    freeBlock(b);
+    s.block = b = g;
+  }
+  ObsVoxel* v = b->voxels();
+  std::copy_backward(v + r, v + n, v + n + 1);
+  v[r] = ObsVoxel{};
+  b->mask |= std::uint64_t{1} << bit;
+  ++size_;
+  return {v + r, true};
 }
 
 std::size_t ObservationMap::prune(const core::Aabb& bounds, const VoxelGridSpec& spec) {
-  std::size_t removed = 0;
+  std::size_t removed = 0, emptied = 0;
   const double edge = 4.0 * spec.size_m;
-  for (auto it = blocks_.begin(); it != blocks_.end();) {
-    Block& b = it->second;
-    const core::Vec3i bi = VoxelGridSpec::unpack(it->first);
+  for (Slot& s : slots_) {
+    Block* b = s.block;
+    if (b == nullptr) continue;
+    const core::Vec3i bi = VoxelGridSpec::unpack(s.key);
     const core::Vec3 lo = bi.cast<double>() * edge, hi = lo + core::Vec3::Constant(edge);
     // Voxel centres span [lo + size/2, hi - size/2].
     const core::Vec3 c_lo = lo + core::Vec3::Constant(0.5 * spec.size_m), c_hi = hi - core::Vec3::Constant(0.5 * spec.size_m);
-    if (bounds.contains(c_lo) && bounds.contains(c_hi)) {
-      ++it;
-      continue;
-    }
+    if (bounds.contains(c_lo) && bounds.contains(c_hi)) continue;
     std::uint64_t kept_mask = 0;
-    std::vector<ObsVoxel> kept;
-    std::uint64_t m = b.mask;
+    std::uint32_t kept = 0;
+    ObsVoxel* v = b->voxels();
+    std::uint64_t m = b->mask;
     for (std::size_t r = 0; m != 0; ++r, m &= m - 1) {
       const int bit = std::countr_zero(m);
-      if (bounds.contains(spec.center(voxelKey(it->first, bit)))) {
+      if (bounds.contains(spec.center(voxelKey(s.key, bit)))) {
         kept_mask |= std::uint64_t{1} << bit;
-        kept.push_back(b.voxels[r]);
+        v[kept++] = v[r];  // kept <= r: compaction in place
       } else {
         ++removed;
       }
     }
-    if (kept_mask == 0) {
-      it = blocks_.erase(it);
+    if (kept_mask == b->mask) continue;
+    if (kept == 0) {
+      freeBlock(b);
+      s.block = nullptr;  // the table is rebuilt below: linear probing has no holes
+      ++emptied;
       continue;
     }
-    if (kept_mask != b.mask) {
-      b.mask = kept_mask;
-      kept.shrink_to_fit();
-      b.voxels = std::move(kept);
-    }
-    ++it;
+    Block* g = allocBlock(kept);  // exact fit: a cut block rarely grows again
+    g->mask = kept_mask;
+    std::copy_n(v, kept, g->voxels());
+    freeBlock(b);
+    s.block = g;
+  }
+  if (emptied > 0) {
+    blocks_ -= emptied;
+    std::size_t n = 16;
+    while (4 * blocks_ > 3 * n) n *= 2;
+    rehash(n);
   }
   size_ -= removed;
   return removed;
 }
 
 std::size_t ObservationMap::memoryBytes() const {
-  // libstdc++ node: next pointer + (key, Block); the hash of an integer key is not cached.
-  // Allocations carry an 8-byte malloc header and are rounded up to 16 bytes.
-  auto alloc = [](std::size_t n) { return n == 0 ? std::size_t{0} : (n + 8 + 15) / 16 * 16; };
-  std::size_t bytes = sizeof(blocks_) + blocks_.bucket_count() * sizeof(void*);
-  for (const auto& [k, b] : blocks_) {
-    bytes += alloc(sizeof(void*) + sizeof(std::pair<const VoxelKey, Block>));
-    bytes += alloc(b.voxels.capacity() * sizeof(ObsVoxel));
-  }
+  std::size_t bytes = allocBytes(slots_.capacity() * sizeof(Slot));
+  for (const Slot& s : slots_)
+    if (s.block != nullptr) bytes += allocBytes(sizeof(Block) + s.block->capacity * sizeof(ObsVoxel));
   return bytes;
 }
 

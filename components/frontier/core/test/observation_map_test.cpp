@@ -59,6 +59,11 @@ TEST(ObservationMap, MatchesAReferenceMapThroughInsertsAndPrunes) {
       EXPECT_EQ(v.hist_checked, it->second);
     });
     EXPECT_EQ(seen, ref.size());
+    for (const auto& [k, t] : ref) {  // the block table is rebuilt when a prune empties blocks
+      const ObsVoxel* v = m.find(k);
+      ASSERT_NE(v, nullptr) << "voxel " << VoxelGridSpec::unpack(k).transpose() << " lost by the prune";
+      EXPECT_EQ(v->hist_checked, t);
+    }
   }
   // Missing keys next to present ones (same block) are not found.
   const VoxelKey absent = VoxelGridSpec::pack(core::Vec3i(1000, 1000, 1000));
@@ -84,4 +89,28 @@ TEST(ObservationMap, TheNormalSurvivesItsSixteenBitOctahedralCode) {
   EXPECT_LT(worst, 0.01 * M_PI / 180.0);
   v.setNormal(core::Vec3(std::nan(""), 0, 0));
   EXPECT_NEAR((v.normal() - core::Vec3::UnitZ()).norm(), 0.0, 1e-12);
+}
+
+TEST(ObservationMap, APruneToASmallWindowGivesTheMemoryBackAndAMoveKeepsTheVoxels) {
+  const VoxelGridSpec spec{0.2};
+  ObservationMap m;
+  auto z = [](int x, int y) { return ((x * 7 + y) % 3 + 3) % 3; };  // 0..2: one block layer
+  for (int x = -100; x < 100; ++x)
+    for (int y = -100; y < 100; ++y) m.emplace(VoxelGridSpec::pack(core::Vec3i(x, y, z(x, y))));
+  ASSERT_EQ(m.size(), 40000U);
+  const std::size_t full = m.memoryBytes();
+  const core::Aabb win{core::Vec3(-1.0, -1.0, -1.0), core::Vec3(1.0, 1.0, 1.0)};  // 10 x 10 voxels of the 200 x 200
+  EXPECT_EQ(m.prune(win, spec), 40000U - 100U);
+  EXPECT_EQ(m.blockCount(), 16U);  // x, y in -5..4: blocks -2..1 on each axis, one layer in z
+  EXPECT_LT(m.memoryBytes() * 100, full) << "the slot table and the emptied blocks were not freed";
+  ObservationMap moved(std::move(m));
+  EXPECT_EQ(moved.size(), 100U);
+  EXPECT_NE(moved.find(VoxelGridSpec::pack(core::Vec3i(0, 0, z(0, 0)))), nullptr);
+  EXPECT_EQ(moved.find(VoxelGridSpec::pack(core::Vec3i(50, 0, z(50, 0)))), nullptr);
+  ObservationMap assigned;
+  assigned.emplace(VoxelGridSpec::pack(core::Vec3i(500, 0, 0)));
+  assigned = std::move(moved);
+  EXPECT_EQ(assigned.size(), 100U);
+  EXPECT_EQ(assigned.find(VoxelGridSpec::pack(core::Vec3i(500, 0, 0))), nullptr);
+  EXPECT_NE(assigned.find(VoxelGridSpec::pack(core::Vec3i(-5, 4, z(-5, 4)))), nullptr);
 }

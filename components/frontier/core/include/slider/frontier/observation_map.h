@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -101,12 +100,21 @@ struct ObsVoxel {
 static_assert(sizeof(ObsVoxel) == 12);
 
 // The map: a hash of 4x4x4-voxel blocks (0.8 m at 0.2 m); each block holds a 64-bit mask of
-// the voxels present and their ObsVoxels packed in mask order, so a voxel costs its 20 bytes
-// plus a share of its block (observed voxels lie on surfaces: ~10-30 per block). About 4x
-// less memory than one hash node per voxel, and lookups touch one small block table.
+// the voxels present and their ObsVoxels packed in mask order, so a voxel costs its 12 bytes
+// plus a share of its block (observed voxels lie on surfaces: ~10-30 per block). The block
+// table is open addressing with linear probing: a 16-byte slot (block key, pointer to the
+// block: a 16-byte header and the voxels in one allocation) at a load of at most 3/4, where a
+// std::unordered_map node cost 64 bytes plus its bucket and a second allocation per block.
 // Pointers returned by find()/emplace() stay valid until the next emplace() or prune().
 class ObservationMap {
  public:
+  ObservationMap() = default;
+  ObservationMap(const ObservationMap&) = delete;
+  ObservationMap& operator=(const ObservationMap&) = delete;
+  ObservationMap(ObservationMap&& o) noexcept;
+  ObservationMap& operator=(ObservationMap&& o) noexcept;
+  ~ObservationMap();
+
   ObsVoxel* find(VoxelKey key);
   [[nodiscard]] const ObsVoxel* find(VoxelKey key) const;
   // Inserts a default voxel if absent; returns it and whether it was inserted. Invalidates
@@ -115,29 +123,45 @@ class ObservationMap {
   // Removes every voxel whose centre lies outside `bounds`; returns how many were removed.
   std::size_t prune(const core::Aabb& bounds, const VoxelGridSpec& spec);
   [[nodiscard]] std::size_t size() const { return size_; }
+  [[nodiscard]] std::size_t blockCount() const { return blocks_; }
   // f(VoxelKey, const ObsVoxel&) for every voxel, in no particular order.
   template <class F>
   void forEach(F&& f) const {
-    for (const auto& [bkey, b] : blocks_) {
-      std::uint64_t m = b.mask;
-      for (std::size_t r = 0; m != 0; ++r, m &= m - 1) f(voxelKey(bkey, std::countr_zero(m)), b.voxels[r]);
+    for (const Slot& s : slots_) {
+      if (s.block == nullptr) continue;
+      std::uint64_t m = s.block->mask;
+      const ObsVoxel* v = s.block->voxels();
+      for (std::size_t r = 0; m != 0; ++r, m &= m - 1) f(voxelKey(s.key, std::countr_zero(m)), v[r]);
     }
   }
-  // Heap bytes: block nodes (key, mask, vector header, next pointer, malloc header), the bucket
-  // array and every block's voxel array at its capacity.
+  // Heap bytes: the slot array and every block (header + voxel array at its capacity), each
+  // allocation with its 8-byte malloc header, rounded up to 16 bytes.
   [[nodiscard]] std::size_t memoryBytes() const;
 
  private:
   struct Block {
-    std::uint64_t mask = 0;
-    std::vector<ObsVoxel> voxels;  // one per set mask bit, in bit order
+    std::uint64_t mask = 0;        // voxels present; popcount = how many voxels follow
+    std::uint32_t capacity = 0;    // voxels the allocation holds (<= 64)
+    std::uint32_t reserved = 0;
+    ObsVoxel* voxels() { return reinterpret_cast<ObsVoxel*>(this + 1); }
+    [[nodiscard]] const ObsVoxel* voxels() const { return reinterpret_cast<const ObsVoxel*>(this + 1); }
   };
+  static_assert(sizeof(Block) % alignof(ObsVoxel) == 0);
+  struct Slot {
+    VoxelKey key = 0;
+    Block* block = nullptr;  // nullptr: empty slot
+  };
+  static Block* allocBlock(std::uint32_t capacity);
+  static void freeBlock(Block* b);
+  [[nodiscard]] std::size_t slotOf(VoxelKey block_key) const;  // its slot, or the empty one where it would go
+  void rehash(std::size_t slot_count);
   static VoxelKey blockKey(VoxelKey key);
   static int bitOf(VoxelKey key);
   static VoxelKey voxelKey(VoxelKey block_key, int bit);
   static int rank(std::uint64_t mask, int bit) { return std::popcount(mask & ((std::uint64_t{1} << bit) - 1)); }
 
-  std::unordered_map<VoxelKey, Block> blocks_;
+  std::vector<Slot> slots_;  // size 0 or a power of two
+  std::size_t blocks_ = 0;
   std::size_t size_ = 0;
 };
 
