@@ -342,12 +342,11 @@ nlohmann::json benchClosedLoop(const std::string& world_name, std::uint64_t seed
         cpu.push_back(cpuMs() - c0);
         ++plans;
         failed += !r.success;
-        if (!r.success) {
-          const std::string& dt = r.stats.detail;
+        if (!r.success)
           ++fail_kinds[std::string(toString(r.stats.failure)) +
-                       (dt.find("last: left the corridor") != std::string::npos ? " (left the corridor)"
-                        : dt.find("last: over the limits") != std::string::npos ? " (over the limits)" : "")];
-        }
+                       (r.stats.failure != LocalFailure::kTrajectoryFailed ? ""
+                        : r.stats.left_corridor                           ? " (left the corridor)"
+                                                                          : " (over the limits)")];
         cur = r.trajectory;
         for (int k = 1; k <= 10; ++k) {  // fly 0.1 s, checked every 10 ms against the truth
           const auto st = cur.evaluate(now + core::fromSec(0.01 * k));

@@ -62,13 +62,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Aabb shrink(const Aabb& b, double m) {
-  Aabb s{b.min + Vec3::Constant(m), b.max - Vec3::Constant(m)};
-  for (int k = 0; k < 3; ++k)
-    if (s.min[k] > s.max[k]) s.min[k] = s.max[k] = 0.5 * (b.min[k] + b.max[k]);
-  return s;
-}
-
 // How deep p lies inside the inflated layer: the distance to the nearest free sample along
 // 26 directions at resolution steps, up to max_m (0 when p itself is free, max_m when nothing
 // free is found). Used while escaping from an inflated start: the trajectory may cross the
@@ -287,7 +280,7 @@ Vec3 LocalPlanner::localGoal(const std::vector<Vec3>& ref, const core::Occupancy
   if (reaches_end) *reaches_end = true;
   if (walked_m) *walked_m = 0.0;
   if (ref.empty()) return Vec3::Zero();
-  const Aabb win = shrink(map.windowBounds(), cfg_.window_margin_m);
+  const Aabb win = map.windowBounds().shrunk(cfg_.window_margin_m);
   Vec3 goal = ref.front();
   double walked = 0.0;
   const double step = std::max(0.05, map.resolution());
@@ -758,6 +751,7 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
     it += rounds;
   }
   res.stats.refine_iterations = it + (ok ? 1 : 0);
+  res.stats.left_corridor = !ok && left_corridor;
   if (!ok)
     return fail(LocalFailure::kTrajectoryFailed,
                 "no trajectory inside the corridor within the limits (" + std::to_string(pcs.size()) + " pieces, " +

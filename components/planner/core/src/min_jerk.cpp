@@ -8,6 +8,8 @@
 
 namespace slider::planner {
 
+namespace {
+// d^k/dt^k of t^j at t.
 double powDerivative(int j, int k, double t) {
   if (k > j) return 0.0;
   double c = 1.0;
@@ -16,6 +18,7 @@ double powDerivative(int j, int k, double t) {
   for (int m = 0; m < j - k; ++m) p *= t;
   return c * p;
 }
+}  // namespace
 
 MinJerkSystem::MinJerkSystem(int pieces) : M_(pieces) {
   if (pieces < 1) throw std::invalid_argument("MinJerkSystem: need at least one piece");
@@ -101,12 +104,7 @@ class CorridorCost {
  public:
   CorridorCost(const std::vector<core::Aabb>& boxes, const Vec3& v0, const Vec3& a0, const CorridorOptConfig& cfg)
       : v0_(v0), a0_(a0), cfg_(cfg), sys_(static_cast<int>(boxes.size())) {
-    for (const auto& b : boxes) {
-      core::Aabb s{b.min + Vec3::Constant(cfg.box_margin_m), b.max - Vec3::Constant(cfg.box_margin_m)};
-      for (int k = 0; k < 3; ++k)
-        if (s.min[k] > s.max[k]) s.min[k] = s.max[k] = 0.5 * (b.min[k] + b.max[k]);
-      shrunk_.push_back(s);
-    }
+    for (const auto& b : boxes) shrunk_.push_back(b.shrunk(cfg.box_margin_m));
   }
 
   // Returns the cost (inf when degenerate); fills dJ/dw (rows 1..M-1 used) and dJ/dT.

@@ -63,6 +63,13 @@ struct Aabb {
   [[nodiscard]] bool contains(const Vec3& p) const {
     return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
   }
+  // Shrunk by `margin` on every side; an axis thinner than 2 * margin collapses to its centre.
+  [[nodiscard]] Aabb shrunk(double margin) const {
+    Aabb s{min + Vec3::Constant(margin), max - Vec3::Constant(margin)};
+    for (int k = 0; k < 3; ++k)
+      if (s.min[k] > s.max[k]) s.min[k] = s.max[k] = 0.5 * (min[k] + max[k]);
+    return s;
+  }
   bool operator==(const Aabb& o) const { return min == o.min && max == o.max; }
 };
 

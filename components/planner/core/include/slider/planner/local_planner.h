@@ -98,6 +98,7 @@ struct LocalPlanStats {
   int pieces = 0;
   double max_speed = 0.0, max_accel = 0.0, max_yaw_rate = 0.0;   // of the returned trajectory
   LocalFailure failure = LocalFailure::kNone;
+  bool left_corridor = false;        // kTrajectoryFailed: the last round left the corridor (else it was over the limits)
   std::string detail;
 };
 

@@ -45,9 +45,6 @@ class MinJerkSystem {
   bool analysed_ = false;
 };
 
-// d^k/dt^k of t^j at t.
-double powDerivative(int j, int k, double t);
-
 struct CorridorOptConfig {
   double v_max = 5.0;              // m/s: limit (the caller takes the start speed into account)
   double a_max = 5.0;              // m/s^2
