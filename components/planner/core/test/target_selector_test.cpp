@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
 
 #include "slider/planner/target_selector.h"
 
@@ -260,4 +263,91 @@ TEST(TopoGraphPaths, DijkstraFollowsTheGraph) {
   EXPECT_NEAR(paths.lengthsFrom(Vec3(1, 0, 0), {Vec3(19, 0, 0)})[0], 62.0, 1e-9);
   g.edges.push_back({9, 1, 1.0});
   EXPECT_THROW(TopoGraphPaths(g, nullptr, cfg), std::invalid_argument);
+}
+
+// The Dijkstras stop once the nodes they are asked about are settled: every length must still
+// be the graph's shortest, against Bellman-Ford on a random graph with several components
+// (points whose attachments are in another component have no path).
+TEST(TopoGraphPaths, LengthsMatchBellmanFordOnARandomGraph) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 100.0), stretch(1.0, 1.3);
+  core::TopoGraph g;
+  for (std::uint32_t k = 0; k < 300; ++k) {
+    // Two islands: x in [0, 45] and [55, 100], joined by nothing.
+    Vec3 p(u(rng), u(rng), 0.0);
+    if (p.x() > 45.0 && p.x() < 55.0) p.x() += 12.0;
+    g.nodes.push_back({k + 1, p, core::TopoNodeKind::kViewpoint});
+  }
+  for (std::size_t a = 0; a < g.nodes.size(); ++a)
+    for (std::size_t b = a + 1; b < g.nodes.size(); ++b) {
+      const double d = (g.nodes[a].position_w - g.nodes[b].position_w).norm();
+      const bool same_side = (g.nodes[a].position_w.x() < 50.0) == (g.nodes[b].position_w.x() < 50.0);
+      if (d < 9.0 && same_side) g.edges.push_back({g.nodes[a].id, g.nodes[b].id, d * stretch(rng)});
+    }
+  TopoGraphPathsConfig cfg;
+  cfg.attach_radius_m = 6.0;
+  cfg.max_attachments = 3;
+  TopoGraphPaths paths(g, nullptr, cfg);
+  std::vector<Vec3> pts;
+  for (int k = 0; k < 14; ++k) pts.emplace_back(u(rng), u(rng), 0.0);
+  pts.emplace_back(200.0, 200.0, 0.0);  // far from every node: attached to the nearest one only
+
+  const double inf = std::numeric_limits<double>::infinity();
+  auto attach = [&](const Vec3& p) {  // the documented rule: nearest first within the radius, else the nearest
+    std::vector<std::pair<double, std::size_t>> near;
+    std::pair<double, std::size_t> nearest{inf, 0};
+    for (std::size_t k = 0; k < g.nodes.size(); ++k) {
+      const double d = (g.nodes[k].position_w - p).norm();
+      if (d <= cfg.attach_radius_m) near.emplace_back(d, k);
+      nearest = std::min(nearest, std::make_pair(d, k));
+    }
+    std::sort(near.begin(), near.end());
+    if (near.size() > static_cast<std::size_t>(cfg.max_attachments)) near.resize(static_cast<std::size_t>(cfg.max_attachments));
+    if (near.empty()) near.push_back(nearest);
+    return near;
+  };
+  auto reference = [&](const Vec3& a, const Vec3& b) {
+    std::vector<double> dist(g.nodes.size(), inf);
+    for (const auto& [c, k] : attach(a)) dist[k] = std::min(dist[k], c);
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (const auto& e : g.edges) {
+        const std::size_t i = e.from - 1, j = e.to - 1;
+        if (dist[i] + e.cost_m < dist[j]) { dist[j] = dist[i] + e.cost_m; changed = true; }
+        if (dist[j] + e.cost_m < dist[i]) { dist[i] = dist[j] + e.cost_m; changed = true; }
+      }
+    }
+    double best = (b - a).norm() <= cfg.attach_radius_m ? (b - a).norm() : inf;
+    for (const auto& [c, k] : attach(b)) best = std::min(best, dist[k] + c);
+    return best;
+  };
+
+  const Eigen::MatrixXd L = paths.pathLengths(pts);
+  const std::vector<double> from0 = paths.lengthsFrom(pts[0], pts);
+  int finite = 0, none = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    for (std::size_t j = 0; j < pts.size(); ++j) {
+      if (i == j) continue;
+      const double ref = reference(pts[i], pts[j]);
+      const double l = L(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+      const GraphPath sp = paths.shortestPath(pts[i], pts[j]);
+      if (std::isinf(ref)) {
+        ++none;
+        EXPECT_TRUE(std::isinf(l)) << i << " -> " << j;
+        EXPECT_FALSE(sp.found) << i << " -> " << j;
+        continue;
+      }
+      ++finite;
+      EXPECT_NEAR(l, ref, 1e-9 * ref) << i << " -> " << j;
+      ASSERT_TRUE(sp.found) << i << " -> " << j;
+      EXPECT_EQ(sp.length_m, l) << i << " -> " << j << ": one Dijkstra per pair and one per row disagree";
+      double walked = 0.0;
+      for (std::size_t k = 1; k < sp.waypoints_w.size(); ++k) walked += (sp.waypoints_w[k] - sp.waypoints_w[k - 1]).norm();
+      EXPECT_LE(walked, sp.length_m * 1.0000001) << "the waypoints are not the path (edges cost at least their length)";
+      if (i == 0) {
+        EXPECT_EQ(from0[j], l) << "lengthsFrom 0 -> " << j;
+      }
+    }
+  EXPECT_GT(finite, 40);  // both kinds occur: the test looks at paths and at their absence
+  EXPECT_GT(none, 40);
 }
