@@ -49,28 +49,15 @@ TopoGraphPaths::TopoGraphPaths(const core::TopoGraph& graph, const core::Occupan
     index[n.id] = static_cast<int>(pos_.size());
     pos_.push_back(n.position_w);
   }
-  std::vector<std::pair<int, int>> ends;  // (a, b) per edge, checked
-  std::vector<double> costs;
-  std::vector<int> degree(pos_.size(), 0);
+  adj_.resize(pos_.size());
   for (const auto& e : graph.edges) {
     auto a = index.find(e.from), b = index.find(e.to);
     if (a == index.end() || b == index.end())
       throw std::invalid_argument("TopoGraphPaths: edge " + std::to_string(e.from) + "-" + std::to_string(e.to) + " names an unknown node");
     if (!(e.cost_m >= 0.0) || !std::isfinite(e.cost_m))
       throw std::invalid_argument("TopoGraphPaths: edge " + std::to_string(e.from) + "-" + std::to_string(e.to) + " has a bad cost");
-    ends.emplace_back(a->second, b->second);
-    costs.push_back(e.cost_m);
-    ++degree[static_cast<std::size_t>(a->second)];
-    ++degree[static_cast<std::size_t>(b->second)];
-  }
-  first_.assign(pos_.size() + 1, 0);
-  for (std::size_t u = 0; u < pos_.size(); ++u) first_[u + 1] = first_[u] + degree[u];
-  nbr_.resize(static_cast<std::size_t>(first_.back()));
-  std::vector<int> fill(first_.begin(), first_.end() - 1);
-  for (std::size_t k = 0; k < ends.size(); ++k) {
-    const auto [a, b] = ends[k];
-    nbr_[static_cast<std::size_t>(fill[static_cast<std::size_t>(a)]++)] = {b, costs[k]};
-    nbr_[static_cast<std::size_t>(fill[static_cast<std::size_t>(b)]++)] = {a, costs[k]};
+    adj_[static_cast<std::size_t>(a->second)].push_back({b->second, e.cost_m});
+    adj_[static_cast<std::size_t>(b->second)].push_back({a->second, e.cost_m});
   }
 }
 
@@ -99,22 +86,10 @@ std::vector<TopoGraphPaths::Attach> TopoGraphPaths::attach(const Vec3& p) const 
   return out;
 }
 
-void TopoGraphPaths::dijkstra(const std::vector<Attach>& src, std::vector<double>& dist, std::vector<int>* pred,
-                             const std::vector<Attach>* targets) const {
+void TopoGraphPaths::dijkstra(const std::vector<Attach>& src, std::vector<double>& dist, std::vector<int>& pred) const {
   const double inf = std::numeric_limits<double>::infinity();
   dist.assign(pos_.size(), inf);
-  if (pred != nullptr) pred->assign(pos_.size(), -1);
-  std::vector<char> wanted;
-  std::size_t unsettled = 0;  // target nodes not yet settled
-  if (targets != nullptr) {
-    wanted.assign(pos_.size(), 0);
-    for (const auto& t : *targets) {
-      char& w = wanted[static_cast<std::size_t>(t.node)];
-      unsettled += w == 0;
-      w = 1;
-    }
-    if (unsettled == 0) return;
-  }
+  pred.assign(pos_.size(), -1);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
   for (const auto& a : src) {
@@ -124,16 +99,12 @@ void TopoGraphPaths::dijkstra(const std::vector<Attach>& src, std::vector<double
   while (!q.empty()) {
     auto [d, u] = q.top();
     q.pop();
-    const auto uu = static_cast<std::size_t>(u);
-    if (d > dist[uu]) continue;
-    if (targets != nullptr && wanted[uu] != 0 && --unsettled == 0) return;
-    for (int k = first_[uu]; k < first_[uu + 1]; ++k) {
-      const auto [v, w] = nbr_[static_cast<std::size_t>(k)];
+    if (d > dist[static_cast<std::size_t>(u)]) continue;
+    for (const auto& [v, w] : adj_[static_cast<std::size_t>(u)]) {
       const double nd = d + w;
-      const auto vv = static_cast<std::size_t>(v);
-      if (nd < dist[vv]) {
-        dist[vv] = nd;
-        if (pred != nullptr) (*pred)[vv] = u;
+      if (nd < dist[static_cast<std::size_t>(v)]) {
+        dist[static_cast<std::size_t>(v)] = nd;
+        pred[static_cast<std::size_t>(v)] = u;
         q.push({nd, v});
       }
     }
@@ -153,11 +124,10 @@ GraphPath TopoGraphPaths::shortestPath(const Vec3& from_w, const Vec3& to_w) con
   if (pos_.empty()) return out;
   std::vector<double> dist;
   std::vector<int> pred;
-  const std::vector<Attach> to_att = attach(to_w);
-  dijkstra(attach(from_w), dist, &pred, &to_att);
+  dijkstra(attach(from_w), dist, pred);
   double best = out.length_m;
   int best_node = -1;
-  for (const auto& a : to_att) {
+  for (const auto& a : attach(to_w)) {
     const double c = dist[static_cast<std::size_t>(a.node)] + a.cost;
     if (c < best - 1e-9) { best = c; best_node = a.node; }
   }
@@ -180,12 +150,11 @@ Eigen::MatrixXd TopoGraphPaths::pathLengths(const std::vector<Vec3>& points_w) c
     if (!core::allFinite(points_w[i])) throw std::invalid_argument("TopoGraphPaths::pathLengths: non-finite point");
     att[i] = attach(points_w[i]);
   }
-  std::vector<Attach> all_att;  // every point's attachments: the Dijkstras stop once these are settled
-  for (const auto& a : att) all_att.insert(all_att.end(), a.begin(), a.end());
   std::vector<double> dist;
+  std::vector<int> pred;
   for (std::size_t i = 0; i < n; ++i) {
     L(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) = 0.0;
-    if (!pos_.empty()) dijkstra(att[i], dist, nullptr, &all_att);
+    if (!pos_.empty()) dijkstra(att[i], dist, pred);
     for (std::size_t j = 0; j < n; ++j) {
       if (i == j) continue;
       double best = inf;
@@ -202,23 +171,18 @@ Eigen::MatrixXd TopoGraphPaths::pathLengths(const std::vector<Vec3>& points_w) c
 std::vector<double> TopoGraphPaths::lengthsFrom(const Vec3& from_w, const std::vector<Vec3>& to_w) const {
   if (!core::allFinite(from_w)) throw std::invalid_argument("TopoGraphPaths::lengthsFrom: non-finite start");
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<std::vector<Attach>> att(to_w.size());
-  std::vector<Attach> all_att;
-  for (std::size_t k = 0; k < to_w.size(); ++k) {
-    if (!core::allFinite(to_w[k])) throw std::invalid_argument("TopoGraphPaths::lengthsFrom: non-finite target");
-    if (pos_.empty()) continue;
-    att[k] = attach(to_w[k]);
-    all_att.insert(all_att.end(), att[k].begin(), att[k].end());
-  }
   std::vector<double> dist;
-  if (!pos_.empty()) dijkstra(attach(from_w), dist, nullptr, &all_att);
+  std::vector<int> pred;
+  if (!pos_.empty()) dijkstra(attach(from_w), dist, pred);
   std::vector<double> out;
   out.reserve(to_w.size());
-  for (std::size_t k = 0; k < to_w.size(); ++k) {
+  for (const auto& t : to_w) {
+    if (!core::allFinite(t)) throw std::invalid_argument("TopoGraphPaths::lengthsFrom: non-finite target");
     double best = inf;
-    const double direct = (to_w[k] - from_w).norm();
-    if (direct <= cfg_.attach_radius_m && visible(from_w, to_w[k])) best = direct;
-    for (const auto& a : att[k]) best = std::min(best, dist[static_cast<std::size_t>(a.node)] + a.cost);
+    const double direct = (t - from_w).norm();
+    if (direct <= cfg_.attach_radius_m && visible(from_w, t)) best = direct;
+    if (!pos_.empty())
+      for (const auto& a : attach(t)) best = std::min(best, dist[static_cast<std::size_t>(a.node)] + a.cost);
     out.push_back(best);
   }
   return out;

@@ -72,22 +72,13 @@ class TopoGraphPaths final : public GraphPathProvider {
   struct Attach { int node; double cost; };
   std::vector<Attach> attach(const Vec3& p) const;
   bool visible(const Vec3& a, const Vec3& b) const;
-  // Dijkstra from the attachments `src`: the distance to every node (and, with `pred`, its
-  // predecessor). With `targets`, it stops once every target node is settled: their distances
-  // (and predecessors) are final then, the other nodes' are not. A node's final distance is the
-  // minimum over its neighbours of (their final distance + edge cost), so stopping early or
-  // settling ties in another order changes no distance the caller reads.
-  void dijkstra(const std::vector<Attach>& src, std::vector<double>& dist, std::vector<int>* pred,
-                const std::vector<Attach>* targets = nullptr) const;
+  // Dijkstra from the attachments of p: distance to every node, predecessor array.
+  void dijkstra(const std::vector<Attach>& src, std::vector<double>& dist, std::vector<int>& pred) const;
 
   const core::OccupancyQuery* map_;
   TopoGraphPathsConfig cfg_;
   std::vector<Vec3> pos_;
-  // Adjacency in compressed rows: node u's neighbours are nbr_[first_[u] .. first_[u + 1]), in
-  // the order of the graph's edges.
-  struct Neighbour { int node; double cost; };
-  std::vector<int> first_;
-  std::vector<Neighbour> nbr_;
+  std::vector<std::vector<std::pair<int, double>>> adj_;
 };
 
 }  // namespace slider::planner
