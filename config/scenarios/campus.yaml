@@ -9,8 +9,3 @@ viewpoint:
 # none in 200 s with them.
 planner:
   flight_band: {min_z_m: 0.5, max_z_m: 25.0}
-# The camera resolves LiDAR-poor surfaces (components/frontier/README.md): from this flight band
-# the LiDAR never sees a wall's foot within 12 m (garage seed 1: 603 such clusters left at the
-# end, 523 of them within 4 m of the flown path).
-frontier:
-  camera_resolves_lidar: true

@@ -80,7 +80,8 @@ struct FrontierConfig {
   // found by the camera; the LiDAR tier draws the robot close enough to it. Without it, surfaces
   // the LiDAR never sees within its good range from the flight band (a wall's foot below the
   // -7 deg beam: from 2.1 m, everything under 0.63 m) stay frontiers however often the robot
-  // passes (garage seed 1: 603 such clusters at the end, 523 of them within 4 m of a history pose).
+  // passes (garage seed 1: 603 such clusters at the end, 523 of them within 4 m of a history
+  // pose). Off: one partial garage / campus mission each did not show it pays (README).
   bool camera_resolves_lidar = false;
 
   // ClusterFrt: region growing over frontier voxels with the normal-aware metric
