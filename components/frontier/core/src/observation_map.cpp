@@ -62,6 +62,14 @@ ObservationMap::Block* ObservationMap::allocBlock(std::uint32_t capacity) {
   return b;
 }
 
+ObservationMap::Block* ObservationMap::reallocBlock(Block* b, std::uint32_t capacity, std::uint64_t mask) {
+  Block* g = allocBlock(capacity);
+  g->mask = mask;
+  std::copy_n(b->voxels(), std::popcount(mask), g->voxels());
+  freeBlock(b);
+  return g;
+}
+
 void ObservationMap::freeBlock(Block* b) {
   if (b == nullptr) return;
   b->~Block();
@@ -110,13 +118,7 @@ std::pair<ObsVoxel*, bool> ObservationMap::emplace(VoxelKey key) {
   const auto n = static_cast<std::size_t>(std::popcount(b->mask));
   // Grow by 4 voxels, not by doubling: a block holds at most 64 and most hold 10-30 (surfaces),
   // so doubling left a quarter of the map's bytes unused on average.
-  if (n == b->capacity) {
-    Block* g = allocBlock(std::min<std::uint32_t>(b->capacity + 4, kBlockVoxels));
-    g->mask = b->mask;
-    std::copy_n(b->voxels(), n, g->voxels());
-    freeBlock(b);
-    s.block = b = g;
-  }
+  if (n == b->capacity) s.block = b = reallocBlock(b, std::min<std::uint32_t>(b->capacity + 4, kBlockVoxels), b->mask);
   ObsVoxel* v = b->voxels();
   std::copy_backward(v + r, v + n, v + n + 1);
   v[r] = ObsVoxel{};
@@ -156,11 +158,7 @@ std::size_t ObservationMap::prune(const core::Aabb& bounds, const VoxelGridSpec&
       ++emptied;
       continue;
     }
-    Block* g = allocBlock(kept);  // exact fit: a cut block rarely grows again
-    g->mask = kept_mask;
-    std::copy_n(v, kept, g->voxels());
-    freeBlock(b);
-    s.block = g;
+    s.block = reallocBlock(b, kept, kept_mask);  // exact fit: a cut block rarely grows again
   }
   if (emptied > 0) {
     blocks_ -= emptied;

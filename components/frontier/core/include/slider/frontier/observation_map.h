@@ -153,6 +153,8 @@ class ObservationMap {
   };
   static Block* allocBlock(std::uint32_t capacity);
   static void freeBlock(Block* b);
+  // A new block of `capacity` holding b's first popcount(mask) voxels under `mask`; frees b.
+  static Block* reallocBlock(Block* b, std::uint32_t capacity, std::uint64_t mask);
   [[nodiscard]] std::size_t slotOf(VoxelKey block_key) const;  // its slot, or the empty one where it would go
   void rehash(std::size_t slot_count);
   static VoxelKey blockKey(VoxelKey key);
