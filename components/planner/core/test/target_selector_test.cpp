@@ -265,9 +265,9 @@ TEST(TopoGraphPaths, DijkstraFollowsTheGraph) {
   EXPECT_THROW(TopoGraphPaths(g, nullptr, cfg), std::invalid_argument);
 }
 
-// The Dijkstras stop once the nodes they are asked about are settled: every length must still
-// be the graph's shortest, against Bellman-Ford on a random graph with several components
-// (points whose attachments are in another component have no path).
+// pathLengths (one Dijkstra per row), lengthsFrom and shortestPath (one per pair) give the
+// graph's shortest lengths, against Bellman-Ford on a random graph with two components
+// (points whose attachments are in the other component have no path).
 TEST(TopoGraphPaths, LengthsMatchBellmanFordOnARandomGraph) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.0, 100.0), stretch(1.0, 1.3);
