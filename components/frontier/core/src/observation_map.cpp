@@ -33,6 +33,8 @@ std::size_t mix(std::uint64_t x) {
 // Heap bytes of one allocation of n bytes: glibc's 8-byte header, rounded up to 16.
 std::size_t allocBytes(std::size_t n) { return n == 0 ? 0 : (n + 8 + 15) / 16 * 16; }
 constexpr std::uint32_t kBlockVoxels = 64;
+// The table's load limit: at most 3/4 of the slots hold a block.
+bool overloaded(std::size_t blocks, std::size_t slots) { return 4 * blocks > 3 * slots; }
 }  // namespace
 
 ObservationMap::ObservationMap(ObservationMap&& o) noexcept
@@ -104,7 +106,7 @@ const ObsVoxel* ObservationMap::find(VoxelKey key) const {
 
 std::pair<ObsVoxel*, bool> ObservationMap::emplace(VoxelKey key) {
   const VoxelKey bkey = blockKey(key);
-  if (4 * (blocks_ + 1) > 3 * slots_.size()) rehash(slots_.empty() ? 16 : 2 * slots_.size());
+  if (overloaded(blocks_ + 1, slots_.size())) rehash(slots_.empty() ? 16 : 2 * slots_.size());
   Slot& s = slots_[slotOf(bkey)];
   if (s.block == nullptr) {
     s.key = bkey;
@@ -163,7 +165,7 @@ std::size_t ObservationMap::prune(const core::Aabb& bounds, const VoxelGridSpec&
   if (emptied > 0) {
     blocks_ -= emptied;
     std::size_t n = 16;
-    while (4 * blocks_ > 3 * n) n *= 2;
+    while (overloaded(blocks_, n)) n *= 2;
     rehash(n);
   }
   size_ -= removed;
