@@ -403,7 +403,7 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
   Planner planner(pcfg);
   TopoGraphPathsConfig paths_cfg;
   core::TopoGraph graph;
-  auto paths = std::make_unique<TopoGraphPaths>(graph, &grid, paths_cfg);
+  TopoGraphPaths paths(graph, &grid, paths_cfg);
   core::ViewpointClusterSet set;
   const core::TimeNs period = core::fromSec(0.1), topo_period = core::fromSec(0.2);
   if (rec.steps.empty()) throw std::runtime_error(files.clusters + ": no steps");
@@ -452,7 +452,7 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
       last_topo = t;
       if (topo.version() != graph_version) {
         graph = topo.graph(t);
-        paths = std::make_unique<TopoGraphPaths>(graph, &grid, paths_cfg);
+        paths.setGraph(graph);
         graph_version = topo.version();
       }
     }
@@ -466,7 +466,7 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
       in.now_ns = t;
       in.odometry = *feed.lastOdom();
       in.clusters = &set;
-      in.paths = paths.get();
+      in.paths = &paths;
       in.map = &envelope;
       in.current = have_traj ? &cur : nullptr;
       auto w0 = Clock::now();

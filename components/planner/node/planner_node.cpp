@@ -8,7 +8,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -74,7 +73,7 @@ class PlannerNode {
     cfg_.validate();
     paths_cfg_.validate();
     planner_.emplace(cfg_);
-    paths_ = std::make_unique<TopoGraphPaths>(graph_, &map_, paths_cfg_);
+    paths_.emplace(&map_, paths_cfg_);
 
     traj_out_ = &ctx.advertise<msg::topics::PlanningTrajectory>();
     status_out_ = &ctx.advertise<msg::topics::PlanningStatus>();
@@ -89,12 +88,10 @@ class PlannerNode {
     });
     ctx.subscribe<msg::topics::TopologyGraph>([this](core::TopoGraph&& g) {
       try {
-        graph_ = std::move(g);
-        paths_ = std::make_unique<TopoGraphPaths>(graph_, &map_, paths_cfg_);
+        paths_->setGraph(g);
       } catch (const std::invalid_argument&) {
         ctx_.stats().add("planner.dropped_bad_graph");
-        graph_ = core::TopoGraph{};
-        paths_ = std::make_unique<TopoGraphPaths>(graph_, &map_, paths_cfg_);
+        paths_->setGraph(core::TopoGraph{});
       }
     });
     ctx.onMissionCommand([this](const core::MissionCommand& m) {
@@ -197,7 +194,7 @@ class PlannerNode {
     in.now_ns = now;
     in.odometry = odom_;
     in.clusters = &clusters_;
-    in.paths = paths_.get();
+    in.paths = &*paths_;
     in.map = &map_;
     in.current = have_traj_ ? &current_ : nullptr;
     PlannerOutput out;
@@ -243,6 +240,13 @@ class PlannerNode {
     if (out.local.failure != LocalFailure::kNone) st.add(std::string("planner.failed.") + toString(out.local.failure));
     if (out.local.corridor_relaxed && out.local_success) st.add("planner.corridor_relaxed");
     if (out.local.optimized && out.local_success) st.add("planner.optimized");  // flown outside the corridor, densely checked
+    const PathRowStats& rows = paths_->rowStats();
+    st.set("planner.path_rows_computed", rows.computed);
+    st.set("planner.path_rows_reused", rows.reused);
+    st.set("planner.path_rows_carried", rows.carried);
+    st.set("planner.path_rows_repaired", rows.repaired);
+    st.set("planner.path_rows_dropped", rows.dropped);
+    st.setBytes("planner.graph_paths", paths_->memoryBytes());
     out.trajectory.stamp_ns = now;
     out.trajectory.seq = seq_;
     out.status.stamp_ns = now;
@@ -270,8 +274,7 @@ class PlannerNode {
   std::uint32_t last_map_seq_ = 0;  // last map/update seq (a restarted sliding_map starts again at 1)
   bool have_map_seq_ = false;
   core::FlightEnvelopeQuery map_{replica_, -1e4, 1e4};
-  core::TopoGraph graph_;
-  std::unique_ptr<TopoGraphPaths> paths_;
+  std::optional<TopoGraphPaths> paths_;
   dds::Writer<msg::topics::PlanningTrajectory>* traj_out_ = nullptr;
   dds::Writer<msg::topics::PlanningStatus>* status_out_ = nullptr;
   core::ViewpointClusterSet clusters_;

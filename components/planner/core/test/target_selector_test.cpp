@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <unordered_map>
 
 #include "slider/planner/target_selector.h"
 
@@ -350,4 +351,83 @@ TEST(TopoGraphPaths, LengthsMatchBellmanFordOnARandomGraph) {
     }
   EXPECT_GT(finite, 40);  // both kinds occur: the test looks at paths and at their absence
   EXPECT_GT(none, 40);
+}
+
+// pathLengths keeps its rows between calls and setGraph carries them to the next graph: through
+// a graph that grows, loses edges and nodes, has edge costs raised and lowered, is rejected once
+// is renumbered once (a restarted topology) and replaced once, the kept rows give exactly (bit for bit) the
+// lengths of a fresh TopoGraphPaths on each graph, and each way of keeping a row occurs.
+TEST(TopoGraphPaths, KeptRowsMatchAFreshDijkstraThroughGraphChanges) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 60.0), unit(0.0, 1.0), stretch(1.0, 1.4);
+  core::TopoGraph g;
+  std::uint32_t next_id = 1;
+  auto addNode = [&] {
+    const Vec3 p(u(rng), u(rng), 0.0);
+    const std::uint32_t id = next_id++;
+    for (const auto& n : g.nodes) {
+      const double d = (n.position_w - p).norm();
+      if (d < 10.0) g.edges.push_back({n.id, id, d * stretch(rng)});
+    }
+    g.nodes.push_back({id, p, core::TopoNodeKind::kViewpoint});
+  };
+  for (int k = 0; k < 40; ++k) addNode();
+  TopoGraphPathsConfig cfg;
+  cfg.attach_radius_m = 5.0;
+  cfg.max_attachments = 3;
+  TopoGraphPaths kept(g, nullptr, cfg);
+  std::vector<Vec3> pts;
+  for (int k = 0; k < 12; ++k) pts.emplace_back(u(rng), u(rng), 0.0);  // the representatives: they stay
+  pts.emplace_back(0.0, 0.0, 0.0);                                        // the robot: it moves
+  auto expectSame = [&](int step) {
+    const TopoGraphPaths fresh(g, nullptr, cfg);
+    const Eigen::MatrixXd a = kept.pathLengths(pts), b = fresh.pathLengths(pts);
+    for (Eigen::Index i = 0; i < a.rows(); ++i)
+      for (Eigen::Index j = 0; j < a.cols(); ++j)
+        ASSERT_EQ(a(i, j), b(i, j)) << "step " << step << ": " << i << " -> " << j;
+    EXPECT_EQ(kept.nodeCount(), fresh.nodeCount());
+  };
+  expectSame(0);
+  for (int step = 1; step <= 80; ++step) {
+    if (step == 50) {  // a rejected graph keeps the previous one
+      core::TopoGraph bad = g;
+      bad.edges.push_back({9999, g.nodes.front().id, 1.0});
+      EXPECT_THROW(kept.setGraph(bad), std::invalid_argument);
+      expectSame(step);
+    }
+    pts.back() += Vec3(0.7, 0.6, 0.0);
+    for (int k = 0, n = 1 + static_cast<int>(unit(rng) * 4); k < n; ++k) addNode();
+    const double r = unit(rng);
+    if (r < 0.3 && !g.edges.empty()) {  // an edge goes
+      g.edges.erase(g.edges.begin() + static_cast<std::ptrdiff_t>(unit(rng) * static_cast<double>(g.edges.size() - 1)));
+    } else if (r < 0.45 && !g.edges.empty()) {  // an edge gets longer (repaired around a new obstacle)
+      g.edges[static_cast<std::size_t>(unit(rng) * static_cast<double>(g.edges.size() - 1))].cost_m *= 1.5;
+    } else if (r < 0.55 && !g.edges.empty()) {  // or shorter
+      auto& e = g.edges[static_cast<std::size_t>(unit(rng) * static_cast<double>(g.edges.size() - 1))];
+      e.cost_m *= 0.8;
+    } else if (r < 0.65 && g.nodes.size() > 10) {  // a node goes (it fell into the inflated map)
+      const std::uint32_t id = g.nodes[static_cast<std::size_t>(unit(rng) * static_cast<double>(g.nodes.size() - 1))].id;
+      std::erase_if(g.nodes, [&](const core::TopoNode& n) { return n.id == id; });
+      std::erase_if(g.edges, [&](const core::TopoEdge& e) { return e.from == id || e.to == id; });
+    }
+    if (step == 60) {  // a restarted topology numbers its nodes from 1 again
+      std::unordered_map<std::uint32_t, std::uint32_t> renumber;
+      next_id = 1;
+      for (auto& n : g.nodes) n.id = renumber[n.id] = next_id++;
+      for (auto& e : g.edges) e = {renumber.at(e.from), renumber.at(e.to), e.cost_m};
+    }
+    if (step == 70) {  // every node replaced: the slots of the dead ones are compacted next time
+      g = core::TopoGraph{};
+      for (int k = 0; k < 30; ++k) addNode();
+    }
+    kept.setGraph(g);
+    expectSame(step);
+  }
+  const PathRowStats& st = kept.rowStats();
+  EXPECT_GT(st.reused, 200u);    // the representatives' rows were kept ...
+  EXPECT_GT(st.carried, 200u);   // ... through the graph's growth ...
+  EXPECT_GT(st.repaired, 20u);   // ... and when an edge they used went or got longer
+  EXPECT_GT(st.dropped, 5u);     // at the compaction
+  EXPECT_GT(st.computed, 80u);   // the robot's row each time
+  EXPECT_LT(st.computed, 81u * 13u / 2u);
 }

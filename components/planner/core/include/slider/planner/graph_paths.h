@@ -3,8 +3,10 @@
 // planner core does not depend on the topology core. The node layer may hand in the topology
 // core's own shortest-path routine through FunctionPathProvider, or use TopoGraphPaths (a
 // Dijkstra over core::TopoGraph written here).
+#include <cstdint>
 #include <functional>
 #include <limits>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -57,28 +59,86 @@ struct TopoGraphPathsConfig {
   void validate() const;
 };
 
+// What pathLengths did with its rows (one row = the distances from one query point's graph
+// attachments to every node), counted since construction.
+struct PathRowStats {
+  std::uint64_t computed = 0;  // a Dijkstra over the whole graph
+  std::uint64_t reused = 0;    // kept from an earlier call: the same attachments, graph changes carried
+  std::uint64_t carried = 0;   // rows that setGraph carried to a changed graph ...
+  std::uint64_t repaired = 0;  // ... of which an edge their shortest paths used went or got longer
+  std::uint64_t dropped = 0;   // rows dropped when the slots of removed nodes were compacted
+};
+
 // Dijkstra over an undirected core::TopoGraph (edge cost = cost_m).
+//
+// pathLengths keeps its rows between calls. A row depends only on the query point's
+// attachments (nodes and costs, looked up afresh each call with the current map) and the graph;
+// setGraph carries each kept row over to the new graph exactly (a dynamic shortest-path
+// update): the nodes below an edge that went or got longer in the row's shortest-path DAG are
+// reached again from the nodes above it, and new or shorter edges start a Dijkstra from the
+// nodes they improve; both only touch the part of the graph that changes. The topological
+// graph changes near the robot while the viewpoint-cluster representatives stay, so a replan
+// computes about one row (the robot's) instead of one per representative. Rows not asked for
+// in the last call are freed. Not thread-safe (the rows are a cache behind const methods).
 class TopoGraphPaths final : public GraphPathProvider {
  public:
+  explicit TopoGraphPaths(const core::OccupancyQuery* map = nullptr, const TopoGraphPathsConfig& cfg = {});
   // Throws std::invalid_argument when an edge names an unknown node or has a NaN / negative cost.
   TopoGraphPaths(const core::TopoGraph& graph, const core::OccupancyQuery* map = nullptr,
                  const TopoGraphPathsConfig& cfg = {});
+  // Replaces the graph. Throws std::invalid_argument as the constructor does, and then keeps
+  // the previous graph.
+  void setGraph(const core::TopoGraph& graph);
   [[nodiscard]] GraphPath shortestPath(const Vec3& from_w, const Vec3& to_w) const override;
   [[nodiscard]] Eigen::MatrixXd pathLengths(const std::vector<Vec3>& points_w) const override;
   [[nodiscard]] std::vector<double> lengthsFrom(const Vec3& from_w, const std::vector<Vec3>& to_w) const override;
-  [[nodiscard]] std::size_t nodeCount() const { return pos_.size(); }
+  [[nodiscard]] std::size_t nodeCount() const { return live_nodes_; }
+  [[nodiscard]] const PathRowStats& rowStats() const { return row_stats_; }
+  // Bytes held by the kept rows and the graph's adjacency.
+  [[nodiscard]] std::uint64_t memoryBytes() const;
 
  private:
-  struct Attach { int node; double cost; };
+  struct Attach {
+    int node;
+    double cost;
+    bool operator==(const Attach&) const = default;
+  };
+  struct Row {
+    std::vector<Attach> src;
+    std::vector<double> dist;  // by node slot
+    bool used = false;
+  };
+  using Adjacency = std::vector<std::vector<std::pair<int, double>>>;
   std::vector<Attach> attach(const Vec3& p) const;
   bool visible(const Vec3& a, const Vec3& b) const;
   // Dijkstra from the attachments of p: distance to every node, predecessor array.
-  void dijkstra(const std::vector<Attach>& src, std::vector<double>& dist, std::vector<int>& pred) const;
+  void dijkstra(const std::vector<Attach>& src, std::vector<double>& dist, std::vector<int>* pred) const;
+  // Dijkstra over adj from what is queued (a min-heap), lowering dist (and setting pred) until
+  // nothing improves.
+  static void settle(const Adjacency& adj, std::vector<std::pair<double, int>>& heap, std::vector<double>& dist,
+                     std::vector<int>* pred);
+  struct Edge {
+    int u, v;
+    double w;
+  };
+  struct GraphChange {
+    std::vector<Edge> removed, added;  // directed: both directions of an undirected edge
+  };
+  GraphChange diff(const Adjacency& next, const std::vector<char>& live) const;
+  // Carries row over from adj_ to next; true when an edge its shortest paths used went.
+  bool carry(Row& row, const Adjacency& next, const GraphChange& change) const;
 
   const core::OccupancyQuery* map_;
   TopoGraphPathsConfig cfg_;
+  // Nodes by slot: a node id keeps its slot while it lives, so kept rows stay valid; a graph
+  // with mostly removed nodes starts the slots (and the rows) over.
+  std::unordered_map<std::uint32_t, int> slot_of_;
   std::vector<Vec3> pos_;
-  std::vector<std::vector<std::pair<int, double>>> adj_;
+  std::vector<char> live_;
+  std::size_t live_nodes_ = 0;
+  Adjacency adj_;
+  mutable std::vector<Row> rows_;
+  mutable PathRowStats row_stats_;
 };
 
 }  // namespace slider::planner
