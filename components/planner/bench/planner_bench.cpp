@@ -14,7 +14,7 @@
 // topological graph are not recorded: they are rebuilt by replaying DIR/clusters.fcrec (the
 // frontier deltas the stack published) through the viewpoint core (IVC) and the topology core
 // on the grid replica rebuilt from DIR/map_odom.slmo, as the nodes do (viewpoint per delta,
-// topology every 0.2 s, graph paths rebuilt on a new graph version). Every 0.1 s of recorded
+// topology every 0.2 s, each new graph version handed to the graph paths). Every 0.1 s of recorded
 // time (planner.replan_period_s) the planner core replans from the recorded odometry: Sel. =
 // Planner::selectGoal, local planning = Planner::planSelected, timed separately in thread CPU
 // time, exactly the two stages the planner node times. The trajectory being flown passed to
