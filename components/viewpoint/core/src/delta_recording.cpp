@@ -1,11 +1,13 @@
 #include "slider/viewpoint/delta_recording.h"
 
+#include <charconv>
 #include <fstream>
-#include <iomanip>
 #include <istream>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
 
 namespace slider::viewpoint {
 namespace {
@@ -55,33 +57,65 @@ class LineReader {
 
 }  // namespace
 
+namespace {
+
+// The text of a recording, built in one buffer: numbers by std::to_chars, the shortest text
+// that reads back to the same value (a garage checkpoint of 1876 clusters took 0.88 s through
+// an ostream at 17 / 9 digits).
+class TextOut {
+ public:
+  TextOut& operator<<(const char* s) {
+    buf_ += s;
+    return *this;
+  }
+  TextOut& operator<<(const std::string& s) {
+    buf_ += s;
+    return *this;
+  }
+  template <class T>
+    requires std::is_arithmetic_v<T>
+  TextOut& operator<<(T v) {
+    char tmp[64];
+    const auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
+    buf_.append(tmp, r.ptr);
+    return *this;
+  }
+  TextOut& operator<<(const core::Vec3& v) { return *this << v.x() << " " << v.y() << " " << v.z(); }
+  [[nodiscard]] const std::string& text() const { return buf_; }
+
+ private:
+  std::string buf_;
+};
+
+}  // namespace
+
 void writeRecording(const DeltaRecording& rec, std::ostream& os) {
-  os << kMagic << " 1\n" << std::setprecision(17);  // doubles round-trip exactly
-  os << "scene " << (rec.scene.empty() ? "unnamed" : rec.scene) << "\n";
-  if (!rec.world_w.empty())
-    os << "world " << rec.world_w.min.transpose() << " " << rec.world_w.max.transpose() << "\n";
-  for (const auto& b : rec.boxes) os << "box " << b.min_w.transpose() << " " << b.max_w.transpose() << "\n";
-  for (const auto& c : rec.cylinders) os << "cylinder " << c.cx << " " << c.cy << " " << c.radius << " " << c.z0 << " " << c.z1 << "\n";
+  TextOut out;
+  out << kMagic << " 1\n";
+  out << "scene " << (rec.scene.empty() ? std::string("unnamed") : rec.scene) << "\n";
+  if (!rec.world_w.empty()) out << "world " << rec.world_w.min << " " << rec.world_w.max << "\n";
+  for (const auto& b : rec.boxes) out << "box " << b.min_w << " " << b.max_w << "\n";
+  for (const auto& c : rec.cylinders) out << "cylinder " << c.cx << " " << c.cy << " " << c.radius << " " << c.z0 << " " << c.z1 << "\n";
   for (const auto& s : rec.steps) {
     const auto& d = s.delta;
-    os << "step " << d.stamp_ns << " " << d.seq << " " << d.version << " " << (d.full_state ? 1 : 0) << " "
-       << s.robot_w.transpose() << " " << d.changed.size() << " " << d.removed.size() << " " << d.total_clusters << "\n";
+    out << "step " << d.stamp_ns << " " << d.seq << " " << d.version << " " << (d.full_state ? 1 : 0) << " " << s.robot_w
+        << " " << d.changed.size() << " " << d.removed.size() << " " << d.total_clusters << "\n";
     for (const auto& fc : d.changed) {
       const bool has_normals = fc.normals_w.size() == fc.voxels_w.size();
-      os << "fc " << fc.id << " " << static_cast<int>(fc.type) << " " << fc.centroid_w.transpose() << " "
-         << fc.normal_w.transpose() << " " << fc.box_w.min.transpose() << " " << fc.box_w.max.transpose() << " " << fc.size() << " " << (has_normals ? 1 : 0) << "\nv";
-      os << std::setprecision(9);  // floats round-trip exactly with 9 digits
+      out << "fc " << fc.id << " " << static_cast<int>(fc.type) << " " << fc.centroid_w << " " << fc.normal_w << " "
+          << fc.box_w.min << " " << fc.box_w.max << " " << fc.size() << " " << (has_normals ? 1 : 0) << "\nv";
       for (std::size_t i = 0; i < fc.size(); ++i) {
-        os << " " << fc.voxels_w[3 * i] << " " << fc.voxels_w[3 * i + 1] << " " << fc.voxels_w[3 * i + 2];
-        if (has_normals) os << " " << fc.normals_w[3 * i] << " " << fc.normals_w[3 * i + 1] << " " << fc.normals_w[3 * i + 2];
+        out << " " << fc.voxels_w[3 * i] << " " << fc.voxels_w[3 * i + 1] << " " << fc.voxels_w[3 * i + 2];
+        if (has_normals) out << " " << fc.normals_w[3 * i] << " " << fc.normals_w[3 * i + 1] << " " << fc.normals_w[3 * i + 2];
       }
-      os << std::setprecision(17) << "\n";
+      out << "\n";
     }
-    os << "removed";
-    for (std::uint32_t id : d.removed) os << " " << id;
-    os << "\n";
+    out << "removed";
+    for (std::uint32_t id : d.removed) out << " " << id;
+    out << "\n";
   }
-  os << "end\n";
+  out << "end\n";
+  os.write(out.text().data(), static_cast<std::streamsize>(out.text().size()));
 }
 
 DeltaRecording readRecording(std::istream& is, const std::string& source_name) {

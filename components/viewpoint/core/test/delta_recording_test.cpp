@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+#include <random>
 #include <sstream>
 
 #include "fc_fixtures.h"
@@ -69,6 +72,45 @@ void expectError(const std::string& text, const std::string& needle) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("rec.txt:"), std::string::npos) << e.what();
   }
+}
+
+// Numbers are written as the shortest text that reads back to the same value: random doubles
+// and floats over many magnitudes (and -0, the extremes) come back bit for bit.
+TEST(DeltaRecording, NumbersRoundTripExactly) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> mant(-1.0, 1.0);
+  std::uniform_int_distribution<int> expo(-30, 30);
+  auto any = [&] { return std::ldexp(mant(rng), expo(rng)); };
+  DeltaRecording rec;
+  RecordedStep s;
+  s.robot_w = core::Vec3(any(), -0.0, std::numeric_limits<double>::max());
+  s.delta.stamp_ns = std::numeric_limits<std::int64_t>::max();
+  for (std::uint32_t id = 1; id <= 20; ++id) {
+    core::FrontierCluster fc;
+    fc.id = id;
+    fc.centroid_w = core::Vec3(any(), any(), any());
+    fc.normal_w = core::Vec3(any(), std::numeric_limits<double>::min(), 0.1 + 0.2);
+    fc.box_w.min = core::Vec3(any(), any(), any());
+    fc.box_w.max = core::Vec3(any(), any(), any());
+    for (int k = 0; k < 30; ++k) {
+      fc.voxels_w.push_back(static_cast<float>(any()));
+      fc.normals_w.push_back(static_cast<float>(any()));
+    }
+    fc.voxels_w.push_back(std::numeric_limits<float>::max());
+    fc.voxels_w.push_back(std::numeric_limits<float>::denorm_min());
+    fc.voxels_w.push_back(-0.0f);
+    fc.normals_w.insert(fc.normals_w.end(), {0.1f, 0.2f, 0.3f});
+    s.delta.changed.push_back(std::move(fc));
+  }
+  rec.steps.push_back(s);
+  std::stringstream ss;
+  writeRecording(rec, ss);
+  const DeltaRecording back = readRecording(ss, "mem");
+  ASSERT_EQ(back.steps.size(), 1u);
+  EXPECT_EQ(back.steps[0].delta, rec.steps[0].delta);
+  EXPECT_EQ(back.steps[0].robot_w, rec.steps[0].robot_w);
+  EXPECT_TRUE(std::signbit(back.steps[0].robot_w.y()));
+  EXPECT_TRUE(std::signbit(back.steps[0].delta.changed[0].voxels_w[32]));
 }
 
 TEST(DeltaRecording, ClearErrorsOnMalformedInput) {
