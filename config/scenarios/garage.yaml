@@ -9,6 +9,10 @@ sim:
 viewpoint:
   template:
     min_height_m: 2.1
+# From 2.1 m the LiDAR observes nothing under 0.64 m within its good range (the -7 deg beam):
+# a wall's or a car's foot is the camera's alone (components/frontier/README.md).
+frontier:
+  lowest_view_height_m: 2.1
 # Flight band (see config/planner.yaml; the never-deeper escape and the seen floor are on by default): garage seed 1 sank into
 # the unseen floor without the band; campus seed 1 had 8 collisions in 120 s without both and
 # none in 200 s with them.

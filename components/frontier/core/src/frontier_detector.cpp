@@ -39,6 +39,8 @@ FrontierDetector::FrontierDetector(const FrontierConfig& config)
       lidar_model_(config.lidar, 90.0),
       camera_model_(config.camera, config.camera_max_incidence_deg),
       hist_(config.history_min_dist_m, config.history_min_angle_deg) {
+  const double down = std::max(0.0, std::sin(-cfg_.lidar.min_elevation_deg * M_PI / 180.0));
+  lidar_floor_z_m_ = cfg_.lowest_view_height_m + cfg_.lidar_in_body.position.z() - cfg_.lidar.good_range_m * down;
   const double nr = cfg_.cluster_neighbor_radius_m;
   const int k = static_cast<int>(std::ceil(nr / spec_.size_m));
   for (int dx = -k; dx <= k; ++dx)
@@ -62,7 +64,7 @@ FrontierTier FrontierDetector::tierOf(const ObsVoxel& v, const core::Vec3& cente
   if (center.z() < cfg_.surface_min_z_m || center.z() > cfg_.surface_max_z_m ||
       std::abs(v.normal().z()) > cfg_.surface_max_normal_z)
     return FrontierTier::kNone;  // not a surface a target can be on
-  if (v.lidar != Quality::kGood)
+  if (v.lidar != Quality::kGood && center.z() >= lidar_floor_z_m_)
     return cfg_.camera_resolves_lidar && v.camera == Quality::kGood ? FrontierTier::kNone : FrontierTier::kLidar;
   if (v.camera != Quality::kGood) return FrontierTier::kCamera;
   return FrontierTier::kNone;

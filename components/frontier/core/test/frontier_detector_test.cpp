@@ -365,6 +365,44 @@ TEST(FrontierDetector, ACameraSeenWallFootIsResolvedOnlyWithCameraResolvesLidar)
   EXPECT_GT(resolved_on, 50u);
 }
 
+// The same wall's foot with lowest_view_height_m: from a sensor at 2.5 m or higher the LiDAR
+// observes nothing under 2.5 - 12 sin 7 deg = 1.04 m within its good range, so the voxels under
+// it are camera frontiers from the first view (from 12.6 m, 1.5 m up: the whole wall is in the
+// LiDAR's view, none of it within its good range; above 1.04 m it stays LiDAR) and the camera
+// clears them from 3 m at 2.5 m; with the default (0.7 m, everything reachable) they stay
+// LiDAR frontiers.
+TEST(FrontierDetector, AWallFootTheLidarCannotReachFromTheViewpointsIsTheCamerasAlone) {
+  WallScene s(14.0);
+  auto high = [](double x, double z) { return core::Pose::fromYaw(Vec3(x, 0, z), 0.0); };
+  const double floor_z = 2.5 - 12.0 * std::sin(7.0 * M_PI / 180.0);
+  auto count = [&](const FrontierDetector& det, core::FrontierType t, bool below) {
+    std::size_t n = 0;
+    const VoxelGridSpec spec{det.config().voxel_size_m};
+    for (const auto& [k, ty] : clusterVoxels(det)) n += ty == t && (spec.center(VoxelGridSpec::unpack(k)).z() < floor_z) == below;
+    return n;
+  };
+  FrontierConfig lowest;
+  lowest.lowest_view_height_m = 2.5;
+  FrontierDetector def(FrontierConfig{}), low(lowest);
+  for (auto* det : {&def, &low}) det->processScan(generateScan(s.world, high(1.4, 1.5), ScanPattern{}), s.world);
+  const std::size_t foot = count(def, core::FrontierType::kLidar, true);
+  EXPECT_GT(foot, 30u) << "the far view leaves the whole wall LiDAR-poor";
+  EXPECT_EQ(count(def, core::FrontierType::kCamera, true), 0u);
+  EXPECT_EQ(count(low, core::FrontierType::kLidar, true), 0u) << "no LiDAR frontier where the LiDAR cannot be good";
+  EXPECT_EQ(count(low, core::FrontierType::kCamera, true), foot) << "the same voxels, the camera's";
+  const auto above = static_cast<double>(count(def, core::FrontierType::kLidar, false));
+  EXPECT_GT(above, 100.0);
+  EXPECT_NEAR(static_cast<double>(count(low, core::FrontierType::kLidar, false)), above, 0.05 * above)
+      << "above the floor the LiDAR tier is unchanged (but for clusters cut at the floor)";
+  for (auto* det : {&def, &low}) det->processScan(generateScan(s.world, high(11.0, 2.5), ScanPattern{}), s.world);
+  EXPECT_GT(count(def, core::FrontierType::kLidar, true), foot / 2) << "without it the foot stays a LiDAR frontier";
+  EXPECT_LT(count(low, core::FrontierType::kCamera, true) + count(low, core::FrontierType::kLidar, true), foot / 10)
+      << "the camera saw the foot from 3 m";
+  FrontierConfig bad;
+  bad.lowest_view_height_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(FrontierDetector{bad}, std::invalid_argument);
+}
+
 TEST(FrontierDetector, NaNPointsDroppedAndCounted) {
   WallScene s(8.0);
   const auto clean = generateScan(s.world, at(0, 0), ScanPattern{});

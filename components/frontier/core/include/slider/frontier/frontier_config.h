@@ -83,6 +83,15 @@ struct FrontierConfig {
   // passes (garage seed 1: 603 such clusters at the end, 523 of them within 4 m of a history
   // pose). Off: one partial garage / campus mission each did not show it pays (README).
   bool camera_resolves_lidar = false;
+  // The lowest height the viewpoints put the robot's body at (keep it equal to
+  // viewpoint.template.min_height_m). A surface the LiDAR cannot observe within its good range
+  // from any sensor height at or above it -- lower than the sensor by more than
+  // good_range_m * sin(-min_elevation_deg): from the garage's 2.1 m, a wall's foot under
+  // 0.64 m -- can never become LiDAR-good from a viewpoint, so its tier is the camera's alone
+  // (camera-poor: camera frontier, which the viewpoints and the nearby re-check resolve;
+  // camera-good: none). The default, the viewpoints' default 0.7 m, leaves every surface above
+  // -0.76 m to the LiDAR: the forest is unchanged.
+  double lowest_view_height_m = 0.7;     // m, finite
 
   // ClusterFrt: region growing over frontier voxels with the normal-aware metric
   //   d = lambda1 * |p_i - p_j| - lambda2 * n_i . n_j   (accept the neighbour if d <= threshold)

@@ -169,6 +169,8 @@ class FrontierDetector {
   std::uint32_t createCluster(const std::vector<const FrtVoxel*>& members, FrontierTier tier);
 
   FrontierConfig cfg_;
+  // Surfaces below this height can never be LiDAR-good from a viewpoint (lowest_view_height_m).
+  double lidar_floor_z_m_ = 0.0;
   VoxelGridSpec spec_;
   SensorModel lidar_model_, camera_model_;
   ObservationMap obs_;                                   // M_obs
