@@ -56,7 +56,7 @@ ApplyResult GridReplica::applyUpdate(const core::MapUpdate& u) {
   const auto seq_diff = static_cast<std::int32_t>(u.seq - last_seq_);
   const bool same_layout = grid_ && grid_->index().resolution() == u.resolution_m &&
                            grid_->index().size() == u.window_size_i &&
-                           grid_->inflationRadius() == u.inflation_radius_m;
+                           inflation_radius_m_ == u.inflation_radius_m;
   if (anchored_by_stamp_ && synced_ && u.stamp_ns <= last_stamp_ns_) {
     r.status = UpdateStatus::kStale;
     r.reason = "not newer than the keyframe applied from the state topic";
@@ -69,7 +69,9 @@ ApplyResult GridReplica::applyUpdate(const core::MapUpdate& u) {
       return r;
     }
     if (same_layout) grid_->reset(u.window_center_i);
-    else grid_.emplace(u.resolution_m, u.window_size_i, u.window_center_i, u.inflation_radius_m);
+    else grid_.emplace(u.resolution_m, u.window_size_i, u.window_center_i,
+                       layers_ == ReplicaLayers::kOccupancyOnly ? 0.0 : u.inflation_radius_m);
+    inflation_radius_m_ = u.inflation_radius_m;
     for (std::size_t i = 0; i < u.occupied_added.size(); i += 3)
       r.cells_added += grid_->setOccupied(Vec3i(u.occupied_added[i], u.occupied_added[i + 1], u.occupied_added[i + 2]));
     synced_ = true;
@@ -138,10 +140,20 @@ bool GridReplica::inWindow(const Vec3& p_w) const { return grid_ && grid_->index
 bool GridReplica::isOccupied(const Vec3& p_w) const {
   return grid_ && p_w.allFinite() && grid_->occupiedAt(grid_->index().toGlobal(p_w));
 }
+void GridReplica::requireInflation(const char* query) const {
+  if (layers_ == ReplicaLayers::kOccupancyOnly)
+    throw std::logic_error(std::string("GridReplica::") + query + ": inflated query on a replica kept without the inflated layer");
+}
 bool GridReplica::isInflated(const Vec3& p_w) const {
+  requireInflation("isInflated");
   return grid_ && p_w.allFinite() && grid_->inflatedAt(grid_->index().toGlobal(p_w));
 }
+bool GridReplica::isInflated(const Vec3i& idx_g) const {
+  requireInflation("isInflated");
+  return grid_ && grid_->inflatedAt(idx_g);
+}
 bool GridReplica::lineFree(const Vec3& a_w, const Vec3& b_w, bool inflated) const {
+  if (inflated) requireInflation("lineFree");
   if (!grid_) return a_w.allFinite() && b_w.allFinite();
   return grid_->lineFree(a_w, b_w, inflated);
 }
@@ -153,6 +165,7 @@ std::optional<int> GridReplica::firstOccupiedInColumn(double x_w, double y_w, in
 Aabb GridReplica::windowBounds() const { return grid_ ? grid_->index().bounds() : Aabb{}; }
 std::optional<RayHit> GridReplica::raycast(const Vec3& origin_w, const Vec3& dir_w, double max_range_m,
                                            bool inflated) const {
+  if (inflated) requireInflation("raycast");
   if (!grid_) return std::nullopt;
   return grid_->raycast(origin_w, dir_w, max_range_m, inflated);
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace slider::map {
 namespace {
@@ -80,6 +81,40 @@ TEST(GridReplica, KeyframeThenDeltasThenGap) {
   EXPECT_EQ(r.occupiedCells(), std::vector<Vec3i>{Vec3i(1, 1, 1)});
   auto after = base(16, false);
   EXPECT_TRUE(r.applyUpdate(after).ok());
+}
+
+// An occupancy-only replica follows the same updates to the same occupied cells and raw
+// raycasts as a full one, keeps no inflation counts, still refuses a delta whose inflation
+// radius differs from the keyframe's, and throws on an inflated query.
+TEST(GridReplica, OccupancyOnlyAgreesOnOccupancyAndRefusesInflatedQueries) {
+  GridReplica full, bare(ReplicaLayers::kOccupancyOnly);
+  auto k = base(1, true);
+  for (int i = -8; i <= 2; ++i) add(k.occupied_added, Vec3i(i, 2, 3));
+  ASSERT_TRUE(full.applyUpdate(k).ok());
+  ASSERT_TRUE(bare.applyUpdate(k).ok());
+  auto d = base(2, false);
+  d.window_center_i = Vec3i(0, 2, 0);
+  add(d.occupied_removed, Vec3i(-2, 2, 3));
+  add(d.occupied_added, Vec3i(4, 4, 4));
+  ASSERT_TRUE(full.applyUpdate(d).ok());
+  ASSERT_TRUE(bare.applyUpdate(d).ok());
+  EXPECT_EQ(bare.occupiedCells(), full.occupiedCells());
+  for (double y = -0.6; y <= 1.0; y += 0.1) {
+    const Vec3 a(-0.5, y, 0.35), b(0.5, 0.25, 0.35);
+    EXPECT_EQ(bare.lineFree(a, b, false), full.lineFree(a, b, false)) << y;
+  }
+  EXPECT_FALSE(full.lineFree(Vec3(-0.5, 0.0, 0.35), Vec3(-0.5, 0.5, 0.35), false));  // the wall is hit
+  EXPECT_EQ(bare.memoryBytes().occupancy_bytes, full.memoryBytes().occupancy_bytes);
+  EXPECT_LT(bare.memoryBytes().inflation_bytes, full.memoryBytes().inflation_bytes);
+  EXPECT_THROW((void)bare.isInflated(Vec3(0, 0, 0)), std::logic_error);
+  EXPECT_THROW((void)bare.isInflated(Vec3i(0, 0, 0)), std::logic_error);
+  EXPECT_THROW((void)bare.lineFree(Vec3::Zero(), Vec3::Ones(), true), std::logic_error);
+  EXPECT_THROW((void)bare.raycast(Vec3::Zero(), Vec3::UnitX(), 1.0, true), std::logic_error);
+  auto other = base(3, false);
+  other.window_center_i = d.window_center_i;
+  other.inflation_radius_m = 0.3;
+  EXPECT_EQ(bare.applyUpdate(other).status, UpdateStatus::kNeedsKeyframe);
+  EXPECT_EQ(full.applyUpdate(other).status, UpdateStatus::kNeedsKeyframe);
 }
 
 TEST(GridReplica, SequenceWrapsAround) {

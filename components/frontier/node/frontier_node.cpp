@@ -234,7 +234,7 @@ class FrontierNode {
   node::Context& ctx_;
   FrontierConfig cfg_;
   std::optional<FrontierDetector> core_;
-  map::GridReplica replica_;
+  map::GridReplica replica_{map::ReplicaLayers::kOccupancyOnly};  // the detector raycasts raw occupancy only
   std::deque<core::LidarScan> pending_;
   dds::Writer<msg::topics::FrontierClusters>* deltas_ = nullptr;
   dds::Writer<msg::topics::FrontierClustersState>* state_ = nullptr;

@@ -43,9 +43,16 @@ struct ApplyResult {
 // Checks an update on its own (no sequence logic). Empty string when well formed.
 std::string validateMapUpdate(const core::MapUpdate& u);
 
+// What a replica keeps: the occupied cells and the inflated layer, or the occupied cells only
+// (for a consumer that never asks about inflation: the frontier detector raycasts raw
+// occupancy; counting the inflation kernel around every added and removed cell was 15 % of
+// its process's CPU in the garage). An inflated query on an occupancy-only replica throws
+// std::logic_error: it would otherwise answer with the bare occupancy.
+enum class ReplicaLayers : std::uint8_t { kOccupancyAndInflation, kOccupancyOnly };
+
 class GridReplica final : public core::OccupancyQuery {
  public:
-  GridReplica() = default;
+  explicit GridReplica(ReplicaLayers layers = ReplicaLayers::kOccupancyAndInflation) : layers_(layers) {}
 
   ApplyResult applyUpdate(const core::MapUpdate& u);
   // A keyframe from ANOTHER numbering (the transient-local map/keyframe topic: the DDS writer
@@ -73,7 +80,7 @@ class GridReplica final : public core::OccupancyQuery {
 
   // Index-level queries.
   [[nodiscard]] bool isOccupied(const Vec3i& idx_g) const { return grid_ && grid_->occupiedAt(idx_g); }
-  [[nodiscard]] bool isInflated(const Vec3i& idx_g) const { return grid_ && grid_->inflatedAt(idx_g); }
+  [[nodiscard]] bool isInflated(const Vec3i& idx_g) const;
   [[nodiscard]] std::optional<RayHit> raycast(const Vec3& origin_w, const Vec3& dir_w, double max_range_m,
                                               bool inflated = false) const;
   [[nodiscard]] std::vector<Vec3i> occupiedIn(const Aabb& box_w) const;
@@ -88,6 +95,10 @@ class GridReplica final : public core::OccupancyQuery {
   [[nodiscard]] const OccupancyGrid* grid() const { return grid_ ? &*grid_ : nullptr; }
 
  private:
+  void requireInflation(const char* query) const;
+
+  ReplicaLayers layers_;
+  double inflation_radius_m_ = 0.0;  // the map's (what its updates carry), kept or not
   std::optional<OccupancyGrid> grid_;
   bool synced_ = false;
   bool anchored_by_stamp_ = false;  // after applyKeyframe(): successor found by stamp
