@@ -88,6 +88,7 @@ class PlannerNode {
     });
     ctx.subscribe<msg::topics::TopologyGraph>([this](core::TopoGraph&& g) {
       try {
+        auto t = ctx_.stats().time("planner.graph_update");  // carries the kept path rows (README)
         paths_->setGraph(g);
       } catch (const std::invalid_argument&) {
         ctx_.stats().add("planner.dropped_bad_graph");
