@@ -12,7 +12,6 @@ frontier:
   surface: {max_normal_z: 0.8, min_z_m: 0.2, max_z_m: 1000000.0}   # target-relevant surfaces only (floors/ceilings never frontiers)
   recheck_radius_m: 12.0     # m, [0, 100]
   recheck_nearby_clusters: true
-  camera_resolves_lidar: false   # true: a surface the camera observed well is no frontier while the LiDAR is poor (components/frontier/README.md)
   lowest_view_height_m: 0.7  # m, [-1e4, 1e4]: = viewpoint.template.min_height_m; surfaces the LiDAR cannot observe well from there are the camera's alone
   full_state_period_s: 1.0   # s, [0.1, 600]
   max_pending_scans: 4       # [1, 100]

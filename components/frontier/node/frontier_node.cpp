@@ -58,7 +58,6 @@ class FrontierNode {
     surf.get("max_z_m", cfg_.surface_max_z_m, {-1e6, 1e6}, "m");
     c.get("recheck_radius_m", cfg_.recheck_radius_m, {0.0, 100.0}, "m");
     c.get("recheck_nearby_clusters", cfg_.recheck_nearby_clusters);
-    c.get("camera_resolves_lidar", cfg_.camera_resolves_lidar);
     c.get("lowest_view_height_m", cfg_.lowest_view_height_m, {-1e4, 1e4}, "m");
     c.get("full_state_period_s", full_state_period_s_, {0.1, 600.0}, "s");
     c.get("max_pending_scans", max_pending_, {1, 100}, "scans");

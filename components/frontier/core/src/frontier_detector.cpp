@@ -64,8 +64,7 @@ FrontierTier FrontierDetector::tierOf(const ObsVoxel& v, const core::Vec3& cente
   if (center.z() < cfg_.surface_min_z_m || center.z() > cfg_.surface_max_z_m ||
       std::abs(v.normal().z()) > cfg_.surface_max_normal_z)
     return FrontierTier::kNone;  // not a surface a target can be on
-  if (v.lidar != Quality::kGood && center.z() >= lidar_floor_z_m_)
-    return cfg_.camera_resolves_lidar && v.camera == Quality::kGood ? FrontierTier::kNone : FrontierTier::kLidar;
+  if (v.lidar != Quality::kGood && center.z() >= lidar_floor_z_m_) return FrontierTier::kLidar;
   if (v.camera != Quality::kGood) return FrontierTier::kCamera;
   return FrontierTier::kNone;
 }
@@ -701,7 +700,7 @@ void FrontierDetector::RecheckNearbyClusters(const SensorPoses& cur, const core:
   const core::Vec3& s = cur.camera.position;
   const double r = cfg_.camera.good_range_m;
   for (const auto& [id, c] : clusters_) {
-    if (c.fc.type != core::FrontierType::kCamera && !cfg_.camera_resolves_lidar) continue;
+    if (c.fc.type != core::FrontierType::kCamera) continue;
     const core::Vec3 nearest = s.cwiseMax(c.fc.box_w.min).cwiseMin(c.fc.box_w.max);
     if ((nearest - s).squaredNorm() > r * r) continue;
     for (std::size_t i = 0; i < c.keys.size(); ++i) {

@@ -340,32 +340,7 @@ TEST_P(ClusterModes, GrowingFrontierStaysCovered) {
 
 INSTANTIATE_TEST_SUITE_P(ResetModes, ClusterModes, ::testing::Values(0, 1, 2));
 
-// A wall's foot under the LiDAR's -7 deg beam from close by: the LiDAR hits it only from
-// beyond r_lidar (LiDAR-poor), the camera sees it from 3 m. It stays a LiDAR frontier however
-// close the robot flies, unless camera_resolves_lidar lets the nearby re-check clear it.
-TEST(FrontierDetector, ACameraSeenWallFootIsResolvedOnlyWithCameraResolvesLidar) {
-  WallScene s(14.0);
-  auto high = [](double x) { return core::Pose::fromYaw(Vec3(x, 0, 2.5), 0.0); };
-  auto run = [&](bool resolve) {
-    FrontierConfig cfg;
-    cfg.camera_resolves_lidar = resolve;
-    FrontierDetector det(cfg);
-    det.processScan(generateScan(s.world, high(1.4), ScanPattern{}), s.world);  // 12.6 m
-    const std::size_t far = countType(det, core::FrontierType::kLidar);
-    const auto near = det.processScan(generateScan(s.world, high(11.0), ScanPattern{}), s.world);  // 3 m
-    return std::tuple{far, countType(det, core::FrontierType::kLidar), near.stats.nearby_resolved};
-  };
-  const auto [far_off, near_off, resolved_off] = run(false);
-  const auto [far_on, near_on, resolved_on] = run(true);
-  EXPECT_GT(far_off, 100u) << "the far view leaves the wall LiDAR-poor";
-  EXPECT_EQ(far_on, far_off) << "the option changes nothing before the camera has seen the wall";
-  EXPECT_GT(near_off, 50u) << "the foot (z < 2.1 m) stays a LiDAR frontier from 3 m without the option";
-  EXPECT_EQ(resolved_off, 0u);
-  EXPECT_LT(near_on, near_off / 10) << "the camera saw the foot from 3 m";
-  EXPECT_GT(resolved_on, 50u);
-}
-
-// The same wall's foot with lowest_view_height_m: from a sensor at 2.5 m or higher the LiDAR
+// A wall's foot with lowest_view_height_m: from a sensor at 2.5 m or higher the LiDAR
 // observes nothing under 2.5 - 12 sin 7 deg = 1.04 m within its good range, so the voxels under
 // it are camera frontiers from the first view (from 12.6 m, 1.5 m up: the whole wall is in the
 // LiDAR's view, none of it within its good range; above 1.04 m it stays LiDAR) and the camera

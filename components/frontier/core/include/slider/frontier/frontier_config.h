@@ -75,14 +75,6 @@ struct FrontierConfig {
   // that the camera sees but the LiDAR's narrower vertical FoV never re-scans (e.g. a wall's
   // foot close by), which Alg. 1 alone would keep forever. Clusters shrink (same id).
   bool recheck_nearby_clusters = true;
-  // A voxel the camera has observed well is not a frontier even while the LiDAR is poor, and the
-  // nearby re-check (above) re-checks LiDAR-tier clusters against the camera too. A target is
-  // found by the camera; the LiDAR tier draws the robot close enough to it. Without it, surfaces
-  // the LiDAR never sees within its good range from the flight band (a wall's foot below the
-  // -7 deg beam: from 2.1 m, everything under 0.63 m) stay frontiers however often the robot
-  // passes (garage seed 1: 603 such clusters at the end, 523 of them within 4 m of a history
-  // pose). Off: one partial garage / campus mission each did not show it pays (README).
-  bool camera_resolves_lidar = false;
   // The lowest height the viewpoints put the robot's body at (keep it equal to
   // viewpoint.template.min_height_m). A surface the LiDAR cannot observe within its good range
   // from any sensor height at or above it -- lower than the sensor by more than
