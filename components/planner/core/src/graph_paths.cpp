@@ -62,7 +62,14 @@ void TopoGraphPaths::setGraph(const core::TopoGraph& graph) {
     if (!(e.cost_m >= 0.0) || !std::isfinite(e.cost_m))
       throw std::invalid_argument("TopoGraphPaths: edge " + std::to_string(e.from) + "-" + std::to_string(e.to) + " has a bad cost");
   }
-  if (pos_.size() > live_nodes_ + live_nodes_ / 8 + 64) compact();
+  if (pos_.size() > 2 * live_nodes_ + 64) {  // mostly removed nodes: the slots start over
+    row_stats_.dropped += rows_.size();
+    rows_.clear();
+    slot_of_.clear();
+    pos_.clear();
+    adj_.clear();
+    live_.clear();
+  }
   std::vector<char> live(pos_.size(), 0);
   for (const auto& n : graph.nodes) {
     const auto [it, fresh] = slot_of_.try_emplace(n.id, static_cast<int>(pos_.size()));
@@ -93,42 +100,6 @@ void TopoGraphPaths::setGraph(const core::TopoGraph& graph) {
   adj_ = std::move(next);
   live_ = std::move(live);
   live_nodes_ = static_cast<std::size_t>(std::count(live_.begin(), live_.end(), char{1}));
-}
-
-void TopoGraphPaths::compact() {
-  // The live slots keep their order (attachment ties are broken by slot) and every row its
-  // distances; a row whose source has died can never be asked for again.
-  std::vector<int> to(pos_.size(), -1);
-  int n = 0;
-  for (std::size_t u = 0; u < pos_.size(); ++u)
-    if (live_[u]) to[u] = n++;
-  std::erase_if(rows_, [&](const Row& r) {
-    const bool dead = std::any_of(r.src.begin(), r.src.end(), [&](const Attach& a) { return to[static_cast<std::size_t>(a.node)] < 0; });
-    row_stats_.dropped += dead;
-    return dead;
-  });
-  for (auto& r : rows_) {
-    for (auto& a : r.src) a.node = to[static_cast<std::size_t>(a.node)];
-    std::vector<double> d(static_cast<std::size_t>(n));
-    for (std::size_t u = 0; u < r.dist.size() && u < to.size(); ++u)
-      if (to[u] >= 0) d[static_cast<std::size_t>(to[u])] = r.dist[u];
-    r.dist = std::move(d);
-  }
-  Adjacency adj(static_cast<std::size_t>(n));
-  std::vector<Vec3> pos(static_cast<std::size_t>(n));
-  for (std::size_t u = 0; u < pos_.size(); ++u) {
-    if (to[u] < 0) continue;
-    auto& edges = adj[static_cast<std::size_t>(to[u])];
-    edges = std::move(adj_[u]);
-    for (auto& e : edges) e.first = to[static_cast<std::size_t>(e.first)];  // a live node's neighbours are live
-    pos[static_cast<std::size_t>(to[u])] = pos_[u];
-  }
-  std::erase_if(slot_of_, [&](const auto& kv) { return to[static_cast<std::size_t>(kv.second)] < 0; });
-  for (auto& kv : slot_of_) kv.second = to[static_cast<std::size_t>(kv.second)];
-  adj_ = std::move(adj);
-  pos_ = std::move(pos);
-  live_.assign(static_cast<std::size_t>(n), 1);
-  ++row_stats_.compactions;
 }
 
 TopoGraphPaths::GraphChange TopoGraphPaths::diff(const Adjacency& next, const std::vector<char>& live) const {

@@ -355,7 +355,7 @@ TEST(TopoGraphPaths, LengthsMatchBellmanFordOnARandomGraph) {
 
 // pathLengths keeps its rows between calls and setGraph carries them to the next graph: through
 // a graph that grows, loses edges and nodes, has edge costs raised and lowered, is rejected once
-// is renumbered once (a restarted topology) and loses half its nodes once, the kept rows give exactly (bit for bit) the
+// is renumbered once (a restarted topology) and replaced once, the kept rows give exactly (bit for bit) the
 // lengths of a fresh TopoGraphPaths on each graph, and each way of keeping a row occurs.
 TEST(TopoGraphPaths, KeptRowsMatchAFreshDijkstraThroughGraphChanges) {
   std::mt19937 rng(5);
@@ -416,11 +416,9 @@ TEST(TopoGraphPaths, KeptRowsMatchAFreshDijkstraThroughGraphChanges) {
       for (auto& n : g.nodes) n.id = renumber[n.id] = next_id++;
       for (auto& e : g.edges) e = {renumber.at(e.from), renumber.at(e.to), e.cost_m};
     }
-    if (step == 70) {  // half the nodes removed: their slots are compacted next time, the rows kept
-      std::unordered_map<std::uint32_t, bool> gone;
-      for (std::size_t k = 0; k < g.nodes.size(); k += 2) gone[g.nodes[k].id] = true;
-      std::erase_if(g.nodes, [&](const core::TopoNode& n) { return gone.count(n.id) > 0; });
-      std::erase_if(g.edges, [&](const core::TopoEdge& e) { return gone.count(e.from) > 0 || gone.count(e.to) > 0; });
+    if (step == 70) {  // every node replaced: the slots start over next time
+      g = core::TopoGraph{};
+      for (int k = 0; k < 30; ++k) addNode();
     }
     kept.setGraph(g);
     expectSame(step);
@@ -429,7 +427,7 @@ TEST(TopoGraphPaths, KeptRowsMatchAFreshDijkstraThroughGraphChanges) {
   EXPECT_GT(st.reused, 200u);    // the representatives' rows were kept ...
   EXPECT_GT(st.carried, 200u);   // ... through the graph's growth ...
   EXPECT_GT(st.repaired, 20u);   // ... and when an edge they used went or got longer
-  EXPECT_GE(st.compactions, 1u);  // and the slots of the removed nodes were compacted
+  EXPECT_GT(st.dropped, 0u);     // and the slots started over once
   EXPECT_GT(st.computed, 80u);   // the robot's row each time
   EXPECT_LT(st.computed, 81u * 13u / 2u);
 }

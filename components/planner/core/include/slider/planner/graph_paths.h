@@ -66,8 +66,7 @@ struct PathRowStats {
   std::uint64_t reused = 0;    // kept from an earlier call: the same attachments, graph changes carried
   std::uint64_t carried = 0;   // rows that setGraph carried to a changed graph ...
   std::uint64_t repaired = 0;  // ... of which an edge their shortest paths used went or got longer
-  std::uint64_t compactions = 0;  // removed nodes' slots given back (the rows kept, renumbered)
-  std::uint64_t dropped = 0;      // rows whose source node was removed, dropped at a compaction
+  std::uint64_t dropped = 0;   // rows dropped when the slots started over (removed nodes > half)
 };
 
 // Dijkstra over an undirected core::TopoGraph (edge cost = cost_m).
@@ -126,15 +125,13 @@ class TopoGraphPaths final : public GraphPathProvider {
     std::vector<Edge> removed, added;  // directed: both directions of an undirected edge
   };
   GraphChange diff(const Adjacency& next, const std::vector<char>& live) const;
-  // Renumbers the live slots 0.., the rows and the adjacency with them.
-  void compact();
   // Carries row over from adj_ to next; true when an edge its shortest paths used went.
   bool carry(Row& row, const Adjacency& next, const GraphChange& change) const;
 
   const core::OccupancyQuery* map_;
   TopoGraphPathsConfig cfg_;
-  // Nodes by slot: a node id keeps its slot while it lives, so kept rows stay valid; when an
-  // eighth of the slots are removed nodes they are compacted.
+  // Nodes by slot: a node id keeps its slot while it lives, so kept rows stay valid; when
+  // removed nodes hold more than half the slots, the slots and the rows start over.
   std::unordered_map<std::uint32_t, int> slot_of_;
   std::vector<Vec3> pos_;
   std::vector<char> live_;
