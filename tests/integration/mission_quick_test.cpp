@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "process.h"
@@ -32,8 +33,16 @@ MissionRun runMission(const std::vector<std::string>& extra, std::chrono::second
   MissionRun m;
   m.rc = run.wait(wall_limit);
   m.log = readFile(out + "/run_sim.log");
-  std::ifstream in(out + "/quick/report.json");
-  if (in) m.report = nlohmann::json::parse(in, nullptr, false);
+  {
+    std::ifstream in(out + "/quick/report.json");
+    if (in) m.report = nlohmann::json::parse(in, nullptr, false);
+  }
+  if (m.rc == 0) {
+    std::error_code ec;
+    std::filesystem::remove_all(out, ec);  // the report is read; a failed run's folder stays for a look
+  } else {
+    std::cout << "[mission] run folder kept: " << out << std::endl;
+  }
   if (!m.report.is_discarded() && m.report.is_object())
     std::cout << "[mission] exploration_time_s=" << m.report["table2"]["exploration_time_s"]
               << " distance_m=" << m.report["table2"]["flight_distance_m"]
