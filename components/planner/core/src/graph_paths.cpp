@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace slider::planner {
 
@@ -49,12 +50,12 @@ TopoGraphPaths::TopoGraphPaths(const core::TopoGraph& graph, const core::Occupan
 
 void TopoGraphPaths::setGraph(const core::TopoGraph& graph) {
   // Check everything before changing anything.
-  std::unordered_map<std::uint32_t, bool> ids;
+  std::unordered_set<std::uint32_t> ids;
   ids.reserve(graph.nodes.size());
   for (const auto& n : graph.nodes) {
     if (!core::allFinite(n.position_w))
       throw std::invalid_argument("TopoGraphPaths: node " + std::to_string(n.id) + " has a non-finite position");
-    ids.emplace(n.id, true);
+    ids.insert(n.id);
   }
   for (const auto& e : graph.edges) {
     if (!ids.count(e.from) || !ids.count(e.to))
