@@ -217,6 +217,10 @@ class FrontierNode {
     s.set("frontier.updated_voxels", st.updated_voxels);
     s.set("frontier.remaining_after_current", st.remaining_after_current);
     s.set("frontier.inferred_by_history", st.inferred_by_history);
+    s.add("frontier.camera_recheck_resolved", st.nearby_resolved);
+    s.add("frontier.camera_recheck_out_of_view", st.nearby_out_of_view);
+    s.add("frontier.camera_recheck_not_in_grid", st.nearby_not_in_grid);
+    s.add("frontier.camera_recheck_occluded", st.nearby_occluded);
     s.set("frontier.new_frontiers", st.new_frontiers);
     s.set("frontier.reset_clusters", st.reset_clusters);
     s.set("frontier.live_clusters", up.delta.total_clusters);

@@ -656,15 +656,28 @@ bool FrontierDetector::surfaceInGrid(const core::Vec3& c, const core::OccupancyQ
   return false;
 }
 
-bool FrontierDetector::evaluateCurrentWithRaycast(const SensorPoses& cur, const core::Vec3& c, ObsVoxel& v,
-                                                  const core::OccupancyQuery& grid) const {
+// The LiDAR part needs the map to hold the surface: a voxel in the LiDAR's view that no
+// return of this scan hit is a surface the map lost or a pattern gap, not one seen well. The
+// camera part does not (as the history raycasts do not): the voxel's own returns are the
+// surface, and a low one the LiDAR met a few times from far (beyond 11 m from 2.1 m under its
+// -7 deg beam) is often no occupied map cell (2 hits per cell to occupy). With the guard on
+// the camera too, 155 048 of the garage's 218 557 in-view camera re-checks in 400 s stopped
+// there (s13-diag-garage); the ground truth saw 4160 of the 5084 low camera-frontier voxels
+// left at 1500 s (s12-lv-garage-s1) from a pose of the flight within 5 m (docs/results.md).
+FrontierDetector::RaycastOutcome FrontierDetector::evaluateCurrentWithRaycast(const SensorPoses& cur,
+                                                                             const core::Vec3& c, ObsVoxel& v,
+                                                                             const core::OccupancyQuery& grid) const {
   const core::Vec3 n = v.normal();
   double d_l = 0, d_c = 0;
-  const bool ok_l = v.lidar != Quality::kGood && lidar_model_.inFovAndRange(cur.lidar, c, &d_l) &&
-                    lidar_model_.facing(cur.lidar.position, c, n);
+  bool ok_l = v.lidar != Quality::kGood && lidar_model_.inFovAndRange(cur.lidar, c, &d_l) &&
+              lidar_model_.facing(cur.lidar.position, c, n);
   const bool ok_c = v.camera != Quality::kGood && camera_model_.inFovAndRange(cur.camera, c, &d_c) &&
                     camera_model_.facing(cur.camera.position, c, n);
-  if ((!ok_l && !ok_c) || !surfaceInGrid(c, grid)) return false;
+  if (!ok_l && !ok_c) return RaycastOutcome::kOutOfView;
+  if (ok_l && !surfaceInGrid(c, grid)) {
+    if (!ok_c) return RaycastOutcome::kNotInGrid;
+    ok_l = false;
+  }
   auto visible = [&](const core::Vec3& s) {
     const core::Vec3 to_s = s - c;
     const double len = to_s.norm();
@@ -672,16 +685,17 @@ bool FrontierDetector::evaluateCurrentWithRaycast(const SensorPoses& cur, const 
     return grid.lineFree(s, end, false);
   };
   bool improved = false;
-  if (ok_l && visible(cur.lidar.position)) {
+  const bool lidar_visible = ok_l && visible(cur.lidar.position);
+  if (lidar_visible) {
     v.lidar = Quality::kGood;
     improved = true;
   }
   const bool same_origin = (cur.lidar.position - cur.camera.position).squaredNorm() < 1e-12;
-  if (ok_c && ((same_origin && ok_l) ? improved : visible(cur.camera.position))) {
+  if (ok_c && ((same_origin && ok_l) ? lidar_visible : visible(cur.camera.position))) {
     v.camera = Quality::kGood;
     improved = true;
   }
-  return improved;
+  return improved ? RaycastOutcome::kImproved : RaycastOutcome::kOccluded;
 }
 
 // Extension (FrontierConfig::recheck_nearby_clusters): in-place re-check of clusters within
@@ -709,9 +723,14 @@ void FrontierDetector::RecheckNearbyClusters(const SensorPoses& cur, const core:
       const core::Vec3 ctr = clusterVoxel(c.fc, i);
       if ((ctr - s).squaredNorm() > r * r) continue;
       ++st.nearby_rechecked;
-      if (evaluateCurrentWithRaycast(cur, ctr, *v, grid)) {
-        nearby_changed_.push_back(ScanVoxel{c.keys[i], v, ctr, 0.0, 0});
-        ++st.nearby_resolved;
+      switch (evaluateCurrentWithRaycast(cur, ctr, *v, grid)) {
+        case RaycastOutcome::kImproved:
+          nearby_changed_.push_back(ScanVoxel{c.keys[i], v, ctr, 0.0, 0});
+          ++st.nearby_resolved;
+          break;
+        case RaycastOutcome::kOutOfView: ++st.nearby_out_of_view; break;
+        case RaycastOutcome::kNotInGrid: ++st.nearby_not_in_grid; break;
+        case RaycastOutcome::kOccluded: ++st.nearby_occluded; break;
       }
     }
   }

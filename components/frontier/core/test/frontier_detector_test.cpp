@@ -378,6 +378,47 @@ TEST(FrontierDetector, AWallFootTheLidarCannotReachFromTheViewpointsIsTheCameras
   EXPECT_THROW(FrontierDetector{bad}, std::invalid_argument);
 }
 
+// The sliding map often holds no cell of a low surface the LiDAR met only a few times from far
+// (2 hits per cell to occupy): the camera's re-check still sees it when its line is free in the
+// map, and does not when the map blocks that line.
+TEST(FrontierDetector, TheCameraResolvesALowSurfaceTheMapDoesNotHold) {
+  WallScene s(14.0);
+  const double floor_z = 2.5 - 12.0 * std::sin(7.0 * M_PI / 180.0);
+  auto high = [](double x, double z) { return core::Pose::fromYaw(Vec3(x, 0, z), 0.0); };
+  auto footVoxels = [&](const FrontierDetector& det) {
+    std::size_t n = 0;
+    const VoxelGridSpec spec{det.config().voxel_size_m};
+    for (const auto& [k, ty] : clusterVoxels(det)) n += spec.center(VoxelGridSpec::unpack(k)).z() < floor_z;
+    return n;
+  };
+  // The map: the wall above the foot only; `blocked` adds a slab between the robot and the foot.
+  auto map = [&](bool blocked) {
+    SyntheticWorld m{box(Vec3(-5, -5, 0), Vec3(16, 5, 4))};
+    m.addBox(Vec3(14.0, -2, floor_z + 0.4), Vec3(14.2, 2, 3.0));
+    if (blocked) m.addBox(Vec3(13.2, -2.5, 0.0), Vec3(13.4, 2.5, floor_z + 0.3));
+    return m;
+  };
+  FrontierConfig cfg;
+  cfg.lowest_view_height_m = 2.5;
+  for (const bool blocked : {false, true}) {
+    SCOPED_TRACE(blocked ? "map blocks the line" : "map lacks the surface");
+    const SyntheticWorld grid = map(blocked);
+    FrontierDetector det(cfg);
+    det.processScan(generateScan(s.world, high(1.4, 1.5), ScanPattern{}), grid);
+    const std::size_t foot = footVoxels(det);
+    EXPECT_GT(foot, 30u) << "the far view leaves the foot to the camera";
+    const auto up = det.processScan(generateScan(s.world, high(11.0, 2.5), ScanPattern{}), grid);
+    if (blocked) {
+      EXPECT_GT(footVoxels(det), foot / 2) << "the map's slab hides the foot";
+      EXPECT_GT(up.stats.nearby_occluded, 0u);
+    } else {
+      EXPECT_LT(footVoxels(det), foot / 10) << "the camera saw the foot from 3 m";
+      EXPECT_GT(up.stats.nearby_resolved, 0u);
+    }
+    EXPECT_EQ(up.stats.nearby_not_in_grid, 0u) << "camera clusters need no LiDAR re-check";
+  }
+}
+
 TEST(FrontierDetector, NaNPointsDroppedAndCounted) {
   WallScene s(8.0);
   const auto clean = generateScan(s.world, at(0, 0), ScanPattern{});

@@ -52,6 +52,9 @@ struct FrontierStats {
   std::size_t box_voxels = 0;              // |P_box|
   std::size_t nearby_rechecked = 0;        // voxels of nearby clusters re-checked in place
   std::size_t nearby_resolved = 0;         // ... of which changed state
+  std::size_t nearby_out_of_view = 0;      // ... not in the camera's range / FoV / facing limit
+  std::size_t nearby_not_in_grid = 0;      // ... in view, but the map holds no surface there
+  std::size_t nearby_occluded = 0;         // ... in view, the map's line to it blocked
   std::size_t rechecked_voxels = 0;        // P_box voxels re-evaluated near the robot
   std::size_t recheck_resolved = 0;        // ... of which became good
   std::size_t clustered_voxels = 0;        // voxels given to ClusterFrt
@@ -160,8 +163,10 @@ class FrontierDetector {
   void estimateNormal(const ScanVoxel& sv, const core::Vec3& sensor_pos, ObsVoxel& v) const;
   void evaluateHistory(VoxelKey key, ObsVoxel& v, const core::OccupancyQuery& grid, FrontierStats& st);
   [[nodiscard]] FrontierTier tierOf(const ObsVoxel& v, const core::Vec3& center) const;
-  bool evaluateCurrentWithRaycast(const SensorPoses& cur, const core::Vec3& c, ObsVoxel& v,
-                                  const core::OccupancyQuery& grid) const;
+  // Why a voxel re-checked against the current pose did or did not improve.
+  enum class RaycastOutcome { kOutOfView, kNotInGrid, kOccluded, kImproved };
+  RaycastOutcome evaluateCurrentWithRaycast(const SensorPoses& cur, const core::Vec3& c, ObsVoxel& v,
+                                            const core::OccupancyQuery& grid) const;
   [[nodiscard]] bool surfaceInGrid(const core::Vec3& c, const core::OccupancyQuery& grid) const;
   void removeVoxelsFromClusters(FrontierStats& st);
   void eraseCluster(std::uint32_t id, bool to_pending);
