@@ -221,6 +221,8 @@ class FrontierNode {
     s.add("frontier.camera_recheck_out_of_view", st.nearby_out_of_view);
     s.add("frontier.camera_recheck_not_in_grid", st.nearby_not_in_grid);
     s.add("frontier.camera_recheck_occluded", st.nearby_occluded);
+    s.add("frontier.camera_recheck_readmitted", st.nearby_readmitted);
+    s.add("frontier.camera_recheck_readmitted_by_history", st.readmitted_by_history);
     s.set("frontier.new_frontiers", st.new_frontiers);
     s.set("frontier.reset_clusters", st.reset_clusters);
     s.set("frontier.live_clusters", up.delta.total_clusters);

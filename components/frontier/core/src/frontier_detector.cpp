@@ -110,6 +110,8 @@ FrontierUpdate FrontierDetector::processScan(const core::LidarScan& scan, const 
   to_remove_.clear();
   frt_.clear();
   box_.clear();
+  nearby_due_ = nearbyCheckDue(cur);
+  ReadmitNearbyClusterVoxels(cur, grid, st);  // before any ObsVoxel pointer is held
 
   // Lines 1-8.
   ObtainUpdatedPoints(scan, window, st);
@@ -698,19 +700,62 @@ FrontierDetector::RaycastOutcome FrontierDetector::evaluateCurrentWithRaycast(co
   return improved ? RaycastOutcome::kImproved : RaycastOutcome::kOccluded;
 }
 
+bool FrontierDetector::nearbyCheckDue(const SensorPoses& cur) {
+  if (!cfg_.recheck_nearby_clusters || clusters_.empty()) return false;
+  if (last_nearby_check_) {
+    const double d = (last_nearby_check_->position - cur.body.position).norm();
+    const double a = last_nearby_check_->orientation.angularDistance(cur.body.orientation);
+    if (d < cfg_.history_min_dist_m && a < cfg_.history_min_angle_deg * M_PI / 180.0) return false;
+  }
+  last_nearby_check_ = cur.body;
+  return true;
+}
+
+// M_obs forgets what leaves the window, L_clu does not: a camera-frontier voxel seen from far,
+// left behind and come back to is in a cluster but not in M_obs, and a low one the LiDAR does
+// not hit again from close by (under its -7 deg beam) was never re-checked. Such voxels within
+// r_camera re-enter M_obs with their cluster's normal and tier and are checked against the
+// history (every pose: their earlier check went with them) and then, in RecheckNearbyClusters,
+// against the current pose.
+void FrontierDetector::ReadmitNearbyClusterVoxels(const SensorPoses& cur, const core::OccupancyQuery& grid,
+                                                  FrontierStats& st) {
+  readmitted_changed_.clear();
+  if (!nearby_due_ || cfg_.mode != FrontierMode::kLocalHistory) return;
+  const core::Vec3& s = cur.camera.position;
+  const double r = cfg_.camera.good_range_m;
+  for (const auto& [id, c] : clusters_) {
+    if (c.fc.type != core::FrontierType::kCamera) continue;
+    const core::Vec3 nearest = s.cwiseMax(c.fc.box_w.min).cwiseMin(c.fc.box_w.max);
+    if ((nearest - s).squaredNorm() > r * r) continue;
+    for (std::size_t i = 0; i < c.keys.size(); ++i) {
+      const core::Vec3 ctr = clusterVoxel(c.fc, i);
+      if ((ctr - s).squaredNorm() > r * r || !grid.inWindow(ctr) || obs_.find(c.keys[i]) != nullptr) continue;
+      ObsVoxel& v = *obs_.emplace(c.keys[i]).first;
+      v.setNormal(clusterNormal(c.fc, i));
+      v.lidar = ctr.z() >= lidar_floor_z_m_ ? Quality::kGood : Quality::kFrontier;
+      v.camera = Quality::kFrontier;
+      v.recorded = FrontierTier::kCamera;
+      v.hist_checked = 0;
+      ++st.nearby_readmitted;
+      evaluateHistory(c.keys[i], v, grid, st);
+      if (tierOf(v, ctr) != v.recorded) {
+        readmitted_changed_.push_back(c.keys[i]);
+        ++st.readmitted_by_history;
+      }
+    }
+  }
+}
+
 // Extension (FrontierConfig::recheck_nearby_clusters): in-place re-check of clusters within
 // good range of the robot, against the current pose with a raycast. Changed voxels go through
 // ObtainUpdateFrontier like scan voxels (cluster shrinks; a tier change re-clusters the voxel).
 void FrontierDetector::RecheckNearbyClusters(const SensorPoses& cur, const core::OccupancyQuery& grid,
                                              FrontierStats& st) {
   nearby_changed_.clear();
-  if (!cfg_.recheck_nearby_clusters || clusters_.empty()) return;
-  if (last_nearby_check_) {
-    const double d = (last_nearby_check_->position - cur.body.position).norm();
-    const double a = last_nearby_check_->orientation.angularDistance(cur.body.orientation);
-    if (d < cfg_.history_min_dist_m && a < cfg_.history_min_angle_deg * M_PI / 180.0) return;
+  for (const VoxelKey k : readmitted_changed_) {
+    if (ObsVoxel* v = obs_.find(k)) nearby_changed_.push_back(ScanVoxel{k, v, spec_.center(k), 0.0, 0});
   }
-  last_nearby_check_ = cur.body;
+  if (!nearby_due_) return;
   const core::Vec3& s = cur.camera.position;
   const double r = cfg_.camera.good_range_m;
   for (const auto& [id, c] : clusters_) {
@@ -719,7 +764,7 @@ void FrontierDetector::RecheckNearbyClusters(const SensorPoses& cur, const core:
     if ((nearest - s).squaredNorm() > r * r) continue;
     for (std::size_t i = 0; i < c.keys.size(); ++i) {
       ObsVoxel* v = obs_.find(c.keys[i]);
-      if (v == nullptr) continue;  // outside the window: nothing to raycast against
+      if (v == nullptr) continue;  // outside the window (ReadmitNearbyClusterVoxels re-entered the rest)
       const core::Vec3 ctr = clusterVoxel(c.fc, i);
       if ((ctr - s).squaredNorm() > r * r) continue;
       ++st.nearby_rechecked;

@@ -419,6 +419,45 @@ TEST(FrontierDetector, TheCameraResolvesALowSurfaceTheMapDoesNotHold) {
   }
 }
 
+// A camera frontier the window dropped from M_obs while the robot was away (its cluster stays in
+// L_clu) is re-checked when the robot comes back within r_camera, though no return hits it again.
+TEST(FrontierDetector, ACameraFrontierLeftBehindIsReCheckedOnReturn) {
+  WallScene s(14.0);
+  const double floor_z = 2.5 - 12.0 * std::sin(7.0 * M_PI / 180.0);
+  auto high = [](double x, double z) { return core::Pose::fromYaw(Vec3(x, 0, z), 0.0); };
+  auto footVoxels = [&](const FrontierDetector& det) {
+    std::size_t n = 0;
+    const VoxelGridSpec spec{det.config().voxel_size_m};
+    for (const auto& [k, ty] : clusterVoxels(det)) n += spec.center(VoxelGridSpec::unpack(k)).z() < floor_z;
+    return n;
+  };
+  FrontierConfig cfg;
+  cfg.lowest_view_height_m = 2.5;
+  for (const bool recheck : {true, false}) {
+    SCOPED_TRACE(recheck ? "re-check on" : "re-check off");
+    cfg.recheck_nearby_clusters = recheck;
+    FrontierDetector det(cfg);
+    det.processScan(generateScan(s.world, high(1.4, 1.5), ScanPattern{}), s.world);
+    const std::size_t foot = footVoxels(det);
+    ASSERT_GT(foot, 30u);
+    // Away: the window no longer holds the wall, M_obs forgets it, L_clu keeps it.
+    s.world.setWindow(box(Vec3(-5, -5, 0), Vec3(5, 5, 4)));
+    const auto away = det.processScan(generateScan(s.world, high(0.0, 2.5), ScanPattern{}), s.world);
+    EXPECT_GT(away.stats.pruned_voxels, foot);
+    EXPECT_EQ(footVoxels(det), foot) << "the clusters outlive the window";
+    // Back, 3 m from the foot, which the -7 deg beam does not hit from here.
+    s.world.setWindow(box(Vec3(-5, -5, 0), Vec3(16, 5, 4)));
+    const auto back = det.processScan(generateScan(s.world, high(11.0, 2.5), ScanPattern{}), s.world);
+    if (recheck) {
+      EXPECT_GT(back.stats.nearby_readmitted, foot / 2);
+      EXPECT_LT(footVoxels(det), foot / 10) << "the camera saw the foot from 3 m";
+    } else {
+      EXPECT_EQ(back.stats.nearby_readmitted, 0u);
+      EXPECT_GT(footVoxels(det), foot / 2) << "without the re-check nothing looks at it again";
+    }
+  }
+}
+
 TEST(FrontierDetector, NaNPointsDroppedAndCounted) {
   WallScene s(8.0);
   const auto clean = generateScan(s.world, at(0, 0), ScanPattern{});

@@ -55,6 +55,8 @@ struct FrontierStats {
   std::size_t nearby_out_of_view = 0;      // ... not in the camera's range / FoV / facing limit
   std::size_t nearby_not_in_grid = 0;      // ... in view, but the map holds no surface there
   std::size_t nearby_occluded = 0;         // ... in view, the map's line to it blocked
+  std::size_t nearby_readmitted = 0;       // nearby cluster voxels the window had dropped from M_obs, re-entered
+  std::size_t readmitted_by_history = 0;   // ... of which a history pose observed well at once
   std::size_t rechecked_voxels = 0;        // P_box voxels re-evaluated near the robot
   std::size_t recheck_resolved = 0;        // ... of which became good
   std::size_t clustered_voxels = 0;        // voxels given to ClusterFrt
@@ -155,6 +157,8 @@ class FrontierDetector {
   void ReCheckObservation(const SensorPoses& cur, const core::OccupancyQuery& grid, FrontierStats& st);
   void ClusterFrt(FrontierStats& st);
   void GrowClustersInPlace(FrontierStats& st);
+  [[nodiscard]] bool nearbyCheckDue(const SensorPoses& cur);
+  void ReadmitNearbyClusterVoxels(const SensorPoses& cur, const core::OccupancyQuery& grid, FrontierStats& st);
   void RecheckNearbyClusters(const SensorPoses& cur, const core::OccupancyQuery& grid, FrontierStats& st);
 
   // --- helpers ------------------------------------------------------------------------
@@ -206,6 +210,8 @@ class FrontierDetector {
   std::vector<std::uint32_t> cell_list_;                 // occupied slots in insertion order
   std::vector<ScanVoxel> upd_;                           // P_upd
   std::vector<ScanVoxel> nearby_changed_;                // voxels changed by RecheckNearbyClusters
+  bool nearby_due_ = false;                              // the robot moved enough for the nearby re-check
+  std::vector<VoxelKey> readmitted_changed_;             // re-admitted voxels the history changed
   std::vector<std::uint8_t> upd_old_;                    // S_old membership per P_upd entry
   std::vector<std::uint8_t> inserted_;                   // per scan cell: new in M_obs (ObtainUpdatedPoints scratch)
   std::vector<std::size_t> rem_;                         // P_rem (indices into upd_)
