@@ -711,6 +711,22 @@ bool FrontierDetector::nearbyCheckDue(const SensorPoses& cur) {
   return true;
 }
 
+// f(cluster, voxel index, voxel centre) for every voxel of a camera-frontier cluster within
+// r_camera of the camera at s, clusters in L_clu's order.
+template <typename F>
+void FrontierDetector::forEachNearbyCameraVoxel(const core::Vec3& s, F&& f) const {
+  const double r2 = cfg_.camera.good_range_m * cfg_.camera.good_range_m;
+  for (const auto& [id, c] : clusters_) {
+    if (c.fc.type != core::FrontierType::kCamera) continue;
+    const core::Vec3 nearest = s.cwiseMax(c.fc.box_w.min).cwiseMin(c.fc.box_w.max);
+    if ((nearest - s).squaredNorm() > r2) continue;
+    for (std::size_t i = 0; i < c.keys.size(); ++i) {
+      const core::Vec3 ctr = clusterVoxel(c.fc, i);
+      if ((ctr - s).squaredNorm() <= r2) f(c, i, ctr);
+    }
+  }
+}
+
 // M_obs forgets what leaves the window, L_clu does not: a camera-frontier voxel seen from far,
 // left behind and come back to is in a cluster but not in M_obs, and a low one the LiDAR does
 // not hit again from close by (under its -7 deg beam) was never re-checked. Such voxels within
@@ -721,29 +737,21 @@ void FrontierDetector::ReadmitNearbyClusterVoxels(const SensorPoses& cur, const 
                                                   FrontierStats& st) {
   readmitted_changed_.clear();
   if (!nearby_due_ || cfg_.mode != FrontierMode::kLocalHistory) return;
-  const core::Vec3& s = cur.camera.position;
-  const double r = cfg_.camera.good_range_m;
-  for (const auto& [id, c] : clusters_) {
-    if (c.fc.type != core::FrontierType::kCamera) continue;
-    const core::Vec3 nearest = s.cwiseMax(c.fc.box_w.min).cwiseMin(c.fc.box_w.max);
-    if ((nearest - s).squaredNorm() > r * r) continue;
-    for (std::size_t i = 0; i < c.keys.size(); ++i) {
-      const core::Vec3 ctr = clusterVoxel(c.fc, i);
-      if ((ctr - s).squaredNorm() > r * r || !grid.inWindow(ctr) || obs_.find(c.keys[i]) != nullptr) continue;
-      ObsVoxel& v = *obs_.emplace(c.keys[i]).first;
-      v.setNormal(clusterNormal(c.fc, i));
-      v.lidar = ctr.z() >= lidar_floor_z_m_ ? Quality::kGood : Quality::kFrontier;
-      v.camera = Quality::kFrontier;
-      v.recorded = FrontierTier::kCamera;
-      v.hist_checked = 0;
-      ++st.nearby_readmitted;
-      evaluateHistory(c.keys[i], v, grid, st);
-      if (tierOf(v, ctr) != v.recorded) {
-        readmitted_changed_.push_back(c.keys[i]);
-        ++st.readmitted_by_history;
-      }
+  forEachNearbyCameraVoxel(cur.camera.position, [&](const Cluster& c, std::size_t i, const core::Vec3& ctr) {
+    if (!grid.inWindow(ctr) || obs_.find(c.keys[i]) != nullptr) return;
+    ObsVoxel& v = *obs_.emplace(c.keys[i]).first;
+    v.setNormal(clusterNormal(c.fc, i));
+    v.lidar = ctr.z() >= lidar_floor_z_m_ ? Quality::kGood : Quality::kFrontier;
+    v.camera = Quality::kFrontier;
+    v.recorded = FrontierTier::kCamera;
+    v.hist_checked = 0;
+    ++st.nearby_readmitted;
+    evaluateHistory(c.keys[i], v, grid, st);
+    if (tierOf(v, ctr) != v.recorded) {
+      readmitted_changed_.push_back(c.keys[i]);
+      ++st.readmitted_by_history;
     }
-  }
+  });
 }
 
 // Extension (FrontierConfig::recheck_nearby_clusters): in-place re-check of clusters within
@@ -756,30 +764,22 @@ void FrontierDetector::RecheckNearbyClusters(const SensorPoses& cur, const core:
     if (ObsVoxel* v = obs_.find(k)) nearby_changed_.push_back(ScanVoxel{k, v, spec_.center(k), 0.0, 0});
   }
   if (!nearby_due_) return;
-  const core::Vec3& s = cur.camera.position;
-  const double r = cfg_.camera.good_range_m;
-  for (const auto& [id, c] : clusters_) {
-    if (c.fc.type != core::FrontierType::kCamera) continue;
-    const core::Vec3 nearest = s.cwiseMax(c.fc.box_w.min).cwiseMin(c.fc.box_w.max);
-    if ((nearest - s).squaredNorm() > r * r) continue;
-    for (std::size_t i = 0; i < c.keys.size(); ++i) {
-      ObsVoxel* v = obs_.find(c.keys[i]);
-      if (v == nullptr) continue;  // outside the window (ReadmitNearbyClusterVoxels re-entered the rest)
-      const core::Vec3 ctr = clusterVoxel(c.fc, i);
-      if ((ctr - s).squaredNorm() > r * r) continue;
-      ++st.nearby_rechecked;
-      switch (evaluateCurrentWithRaycast(cur, ctr, *v, grid)) {
-        case RaycastOutcome::kImproved:
-          nearby_changed_.push_back(ScanVoxel{c.keys[i], v, ctr, 0.0, 0});
-          ++st.nearby_resolved;
-          break;
-        case RaycastOutcome::kOutOfView: ++st.nearby_out_of_view; break;
-        case RaycastOutcome::kNotInGrid: ++st.nearby_not_in_grid; break;
-        case RaycastOutcome::kOccluded: ++st.nearby_occluded; break;
-      }
+  forEachNearbyCameraVoxel(cur.camera.position, [&](const Cluster& c, std::size_t i, const core::Vec3& ctr) {
+    ObsVoxel* v = obs_.find(c.keys[i]);
+    if (v == nullptr) return;  // outside the window (ReadmitNearbyClusterVoxels re-entered the rest)
+    ++st.nearby_rechecked;
+    switch (evaluateCurrentWithRaycast(cur, ctr, *v, grid)) {
+      case RaycastOutcome::kImproved:
+        nearby_changed_.push_back(ScanVoxel{c.keys[i], v, ctr, 0.0, 0});
+        ++st.nearby_resolved;
+        break;
+      case RaycastOutcome::kOutOfView: ++st.nearby_out_of_view; break;
+      case RaycastOutcome::kNotInGrid: ++st.nearby_not_in_grid; break;
+      case RaycastOutcome::kOccluded: ++st.nearby_occluded; break;
     }
-  }
+  });
 }
+
 
 void FrontierDetector::ReCheckObservation(const SensorPoses& cur, const core::OccupancyQuery& grid,
                                           FrontierStats& st) {

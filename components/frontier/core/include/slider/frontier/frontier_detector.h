@@ -160,6 +160,8 @@ class FrontierDetector {
   [[nodiscard]] bool nearbyCheckDue(const SensorPoses& cur);
   void ReadmitNearbyClusterVoxels(const SensorPoses& cur, const core::OccupancyQuery& grid, FrontierStats& st);
   void RecheckNearbyClusters(const SensorPoses& cur, const core::OccupancyQuery& grid, FrontierStats& st);
+  template <typename F>
+  void forEachNearbyCameraVoxel(const core::Vec3& camera_pos_w, F&& f) const;
 
   // --- helpers ------------------------------------------------------------------------
   [[nodiscard]] SensorPoses posesFromLidar(const core::Pose& lidar_w) const;
