@@ -780,7 +780,6 @@ void FrontierDetector::RecheckNearbyClusters(const SensorPoses& cur, const core:
   });
 }
 
-
 void FrontierDetector::ReCheckObservation(const SensorPoses& cur, const core::OccupancyQuery& grid,
                                           FrontierStats& st) {
   const double r2 = cfg_.recheck_radius_m * cfg_.recheck_radius_m;

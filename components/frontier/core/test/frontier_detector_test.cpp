@@ -346,14 +346,23 @@ INSTANTIATE_TEST_SUITE_P(ResetModes, ClusterModes, ::testing::Values(0, 1, 2));
 // LiDAR's view, none of it within its good range; above 1.04 m it stays LiDAR) and the camera
 // clears them from 3 m at 2.5 m; with the default (0.7 m, everything reachable) they stay
 // LiDAR frontiers.
+// Under this height a wall at 12 m is below the -7 deg beam of a LiDAR at 2.5 m: its foot.
+const double kFootZ = 2.5 - 12.0 * std::sin(7.0 * M_PI / 180.0);
+core::Pose high(double x, double z) { return core::Pose::fromYaw(Vec3(x, 0, z), 0.0); }
+// Frontier voxels (any tier) of the foot.
+std::size_t footVoxels(const FrontierDetector& det) {
+  std::size_t n = 0;
+  const VoxelGridSpec spec{det.config().voxel_size_m};
+  for (const auto& [k, ty] : clusterVoxels(det)) n += spec.center(VoxelGridSpec::unpack(k)).z() < kFootZ;
+  return n;
+}
+
 TEST(FrontierDetector, AWallFootTheLidarCannotReachFromTheViewpointsIsTheCamerasAlone) {
   WallScene s(14.0);
-  auto high = [](double x, double z) { return core::Pose::fromYaw(Vec3(x, 0, z), 0.0); };
-  const double floor_z = 2.5 - 12.0 * std::sin(7.0 * M_PI / 180.0);
   auto count = [&](const FrontierDetector& det, core::FrontierType t, bool below) {
     std::size_t n = 0;
     const VoxelGridSpec spec{det.config().voxel_size_m};
-    for (const auto& [k, ty] : clusterVoxels(det)) n += ty == t && (spec.center(VoxelGridSpec::unpack(k)).z() < floor_z) == below;
+    for (const auto& [k, ty] : clusterVoxels(det)) n += ty == t && (spec.center(VoxelGridSpec::unpack(k)).z() < kFootZ) == below;
     return n;
   };
   FrontierConfig lowest;
@@ -378,23 +387,11 @@ TEST(FrontierDetector, AWallFootTheLidarCannotReachFromTheViewpointsIsTheCameras
   EXPECT_THROW(FrontierDetector{bad}, std::invalid_argument);
 }
 
-// Under this height a wall at 12 m is below the -7 deg beam of a LiDAR at 2.5 m: its foot.
-const double kFootZ = 2.5 - 12.0 * std::sin(7.0 * M_PI / 180.0);
-core::Pose high(double x, double z) { return core::Pose::fromYaw(Vec3(x, 0, z), 0.0); }
-// Frontier voxels (any tier) with their centre below z.
-std::size_t voxelsBelow(const FrontierDetector& det, double z) {
-  std::size_t n = 0;
-  const VoxelGridSpec spec{det.config().voxel_size_m};
-  for (const auto& [k, ty] : clusterVoxels(det)) n += spec.center(VoxelGridSpec::unpack(k)).z() < z;
-  return n;
-}
-
 // The sliding map often holds no cell of a low surface the LiDAR met only a few times from far
 // (2 hits per cell to occupy): the camera's re-check still sees it when its line is free in the
 // map, and does not when the map blocks that line.
 TEST(FrontierDetector, TheCameraResolvesALowSurfaceTheMapDoesNotHold) {
   WallScene s(14.0);
-  auto footVoxels = [](const FrontierDetector& det) { return voxelsBelow(det, kFootZ); };
   // The map: the wall above the foot only; `blocked` adds a slab between the robot and the foot.
   auto map = [&](bool blocked) {
     SyntheticWorld m{box(Vec3(-5, -5, 0), Vec3(16, 5, 4))};
@@ -427,7 +424,6 @@ TEST(FrontierDetector, TheCameraResolvesALowSurfaceTheMapDoesNotHold) {
 // L_clu) is re-checked when the robot comes back within r_camera, though no return hits it again.
 TEST(FrontierDetector, ACameraFrontierLeftBehindIsReCheckedOnReturn) {
   WallScene s(14.0);
-  auto footVoxels = [](const FrontierDetector& det) { return voxelsBelow(det, kFootZ); };
   FrontierConfig cfg;
   cfg.lowest_view_height_m = 2.5;
   for (const bool recheck : {true, false}) {
