@@ -766,7 +766,9 @@ void FrontierDetector::RecheckNearbyClusters(const SensorPoses& cur, const core:
   if (!nearby_due_) return;
   forEachNearbyCameraVoxel(cur.camera.position, [&](const Cluster& c, std::size_t i, const core::Vec3& ctr) {
     ObsVoxel* v = obs_.find(c.keys[i]);
-    if (v == nullptr) return;  // outside the window (ReadmitNearbyClusterVoxels re-entered the rest)
+    // Outside the window (ReadmitNearbyClusterVoxels re-entered the rest), or no longer a camera
+    // frontier (a re-entered voxel the history's camera saw: in nearby_changed_ already).
+    if (v == nullptr || v->camera == Quality::kGood) return;
     ++st.nearby_rechecked;
     switch (evaluateCurrentWithRaycast(cur, ctr, *v, grid)) {
       case RaycastOutcome::kImproved:

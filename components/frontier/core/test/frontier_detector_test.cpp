@@ -451,6 +451,28 @@ TEST(FrontierDetector, ACameraFrontierLeftBehindIsReCheckedOnReturn) {
   }
 }
 
+// A re-entered voxel the history resolves (a pose of the history saw it well) is decided: the
+// in-place re-check against the current pose does not look at it again (nor count it out of view).
+TEST(FrontierDetector, AReEnteredVoxelTheHistoryResolvedIsNotReCheckedAgain) {
+  WallScene s(14.0);
+  FrontierConfig cfg;
+  cfg.lowest_view_height_m = 2.5;
+  FrontierDetector det(cfg);
+  det.processScan(generateScan(s.world, high(1.4, 1.5), ScanPattern{}), s.world);
+  const std::size_t foot = footVoxels(det);
+  ASSERT_GT(foot, 30u);
+  s.world.setWindow(box(Vec3(-5, -5, 0), Vec3(5, 5, 4)));
+  det.processScan(generateScan(s.world, high(0.0, 2.5), ScanPattern{}), s.world);
+  s.world.setWindow(box(Vec3(-5, -5, 0), Vec3(16, 5, 4)));
+  ASSERT_TRUE(det.addHistoryPose(high(11.0, 2.5)));  // the history holds the return pose
+  const auto back = det.processScan(generateScan(s.world, high(11.0, 2.5), ScanPattern{}), s.world);
+  EXPECT_GT(back.stats.nearby_readmitted, foot / 2);
+  EXPECT_EQ(back.stats.readmitted_by_history, back.stats.nearby_readmitted) << "the history pose saw them all";
+  EXPECT_EQ(back.stats.nearby_rechecked, 0u);
+  EXPECT_EQ(back.stats.nearby_out_of_view, 0u);
+  EXPECT_LT(footVoxels(det), foot / 10);
+}
+
 TEST(FrontierDetector, NaNPointsDroppedAndCounted) {
   WallScene s(8.0);
   const auto clean = generateScan(s.world, at(0, 0), ScanPattern{});
