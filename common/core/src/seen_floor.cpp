@@ -17,6 +17,7 @@ void SeenFloorConfig::validate() const {
   if (!(clearance_m >= -10.0 && clearance_m <= 10.0)) bad("clearance_m must be in [-10, 10] m");
   if (azimuth_rays < 8 || azimuth_rays > 7200) bad("azimuth_rays must be in [8, 7200]");
   if (!(sweep_delay_s >= 0.0 && sweep_delay_s <= 10.0)) bad("sweep_delay_s must be in [0, 10] s");
+  if (!(occluder_margin_m >= 0.0 && occluder_margin_m <= 5.0)) bad("occluder_margin_m must be in [0, 5] m");
 }
 
 SeenFloor::SeenFloor(const SeenFloorConfig& cfg) : cfg_(cfg) {
@@ -96,6 +97,7 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
   };
   const auto k_top = static_cast<std::int64_t>(std::floor(q.z() / res));  // the cell holding the sensor height
   const double reach = 0.71 * res;  // a cell's faces extend this far beyond the step point
+  const double margin = cfg_.occluder_margin_m;
   // The tan of the beam that clears height dz (relative to the sensor) over a whole cell whose
   // centre is h away: its nearest edge when the beam must rise, its farthest when it may fall.
   // over: the beam passes above dz (a floor), else below it (a ceiling).
@@ -108,6 +110,7 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
     const double dx = std::cos(az), dy = std::sin(az);
     double t_low = -slope_;     // tan of the lowest beam that has passed over every obstacle so far
     double t_high = slope_up_;  // tan of the highest beam that has passed under every obstacle so far
+    double behind = -std::numeric_limits<double>::infinity();  // the claims' floor behind the obstacles passed
     bool ended = false;
     for (double h = 0.5 * res; h <= r; h += res) {
       const double x = q.x() + h * dx, y = q.y() + h * dy;
@@ -116,13 +119,23 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
         shadow_[i] = 1;
         continue;
       }
-      // The highest occupied cell between the lowest beam and the sensor height: a cell at the
-      // sensor's height ends the ray (nothing behind a trunk is claimed), a lower one raises
-      // the lowest beam to pass a cell over its top (as the inflation's cell).
+      // The highest occupied cell from the sensor height down to as deep under the lowest beam
+      // as that beam can still descend: a cell at the sensor's height ends the ray (nothing
+      // behind a trunk is claimed), one up to the beam raises the lowest beam to pass a cell over
+      // its top (as the inflation's cell), and behind any of them no claim goes under its top +
+      // occluder_margin_m. A roof is met only at the -7 deg beam's grazing incidence, a return
+      // per square metre or so that seldom makes a cell (2 hits occupy), its wall face at a
+      // steep one: the wall is in the map, the roof beyond it often is not (campus seed 1,
+      // 1364 s: claims from 141 s, 1.1 m over a roof edge at 9.0 m whose wall the map held to
+      // 8.9 m, reached 8.5 m over the roof; the map held none of it).
       const auto k_low = static_cast<std::int64_t>(std::floor((q.z() + h * t_low) / res));
-      if (const auto k = occ.firstOccupiedInColumn(x, y, static_cast<int>(k_top), static_cast<int>(std::min(k_low, k_top)))) {
+      const auto k_deep = static_cast<std::int64_t>(std::floor((q.z() + h * t_low - (r - h) * slope_ - margin) / res));
+      if (const auto k = occ.firstOccupiedInColumn(x, y, static_cast<int>(k_top), static_cast<int>(std::min(k_deep, k_top)))) {
         if (*k == k_top) ended = true;
-        else t_low = std::max(t_low, clearing(static_cast<double>(*k + 2) * res - q.z(), h, true));
+        else {
+          if (*k >= k_low) t_low = std::max(t_low, clearing(static_cast<double>(*k + 2) * res - q.z(), h, true));
+          behind = std::max(behind, static_cast<double>(*k + 1) * res + margin);
+        }
       }
       // The lowest occupied cell between the sensor height and the highest beam lowers the
       // highest beam to pass a cell under its bottom: beams do not reach through a crown or a
@@ -138,7 +151,7 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
         shadow_[i] = 1;
         continue;
       }
-      claim_[i] = std::max(claim_[i], static_cast<float>(q.z() + h * t_low));
+      claim_[i] = std::max(claim_[i], static_cast<float>(std::max(q.z() + h * t_low, behind)));
       const double d_top = t_high >= 0.0 ? std::max(h - reach, 0.0) : h + reach;  // the beam's lowest point over the cell
       claim_top_[i] = std::min(claim_top_[i], static_cast<float>(q.z() + d_top * t_high));
     }

@@ -9,3 +9,10 @@ if(TARGET viewpoint_core AND TARGET topology_core AND TARGET sim_core)
       ${CMAKE_CURRENT_SOURCE_DIR}/../node ${CMAKE_SOURCE_DIR}/components/topology/bench)
   endif()
 endif()
+# seen_floor_probe: why the seen floor allowed the robot at a point of a recorded flight (the
+# poses that claimed its column, the beam's path with the truth world's and the map's cells).
+if(TARGET sim_core)
+  add_executable(seen_floor_probe seen_floor_probe.cpp)
+  target_link_libraries(seen_floor_probe PRIVATE sim_core slider::map slider::core)
+  target_include_directories(seen_floor_probe PRIVATE ${CMAKE_SOURCE_DIR}/components/topology/bench)
+endif()

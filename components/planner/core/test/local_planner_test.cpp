@@ -473,9 +473,9 @@ TEST(SeenFloor, ConeFloorPerColumnMatchesTheDefinition) {
 TEST(SeenFloor, TheMapOccludesTheSweep) {
   // Open ground (z in [0, 0.1]) and a sensor at 0.93 m: the -7 deg beam meets the ground
   // 6.8 m out; beyond, the bare cone claims space under the ground (-0.58 m at 12.3 m),
-  // the occluded sweep a cell over the ground's top. A box 0.6 m high at x in [6, 6.5]:
-  // behind it the beams pass a cell over its top. A pillar taller than the sensor at y = 5:
-  // nothing behind it is claimed.
+  // the occluded sweep occluder_margin_m (0.2) over the ground's top. A box 0.6 m high at x
+  // in [6, 6.5]: behind it no claim under its top + the margin. A pillar taller than the
+  // sensor at y = 5: nothing behind it is claimed.
   TestGrid g(Vec3(-20, -20, 0), Vec3(20, 20, 4), 0.1);
   g.addBox(Vec3(-20, -20, 0.0), Vec3(20, 20, 0.05));
   core::SeenFloorConfig c;
@@ -484,17 +484,17 @@ TEST(SeenFloor, TheMapOccludesTheSweep) {
   cone.addSensorPose(q);
   occ.addSensorPose(q, &g);
   EXPECT_NEAR(cone.floorAt(-12.2, 0.25), 0.93 - std::tan(7.0 * M_PI / 180.0) * 12.05, 1e-3);  // nearest point (-12, 0.05)
-  EXPECT_NEAR(occ.floorAt(-12.2, 0.25), 0.2, 0.02);  // a cell over the ground's top, not below it
+  EXPECT_NEAR(occ.floorAt(-12.2, 0.25), 0.3, 0.02);  // the margin over the ground's top, not below it
   EXPECT_NEAR(occ.floorAt(-3.2, 0.25), cone.floorAt(-3.2, 0.25), 0.02);  // before the ground blocks: the cone
   EXPECT_NEAR(occ.floorAt(0.1, 0.1), 0.63, 1e-5);  // the body's own column
   g.addBox(Vec3(6.0, -2, 0.0), Vec3(6.45, 2, 0.55));
   g.addBox(Vec3(-0.25, 5.0, 0.0), Vec3(0.25, 5.45, 3.0));
   core::SeenFloor occ2(c);
   occ2.addSensorPose(q, &g);
-  // Behind the box at 10 m: a cell over its top (0.7 m at 6.45 m): 0.93 - 0.23 * 10 / 6.5 = 0.58 m.
+  // Behind the box at 10 m: its top (0.6 m) + the margin; the beam raised to pass a cell over
+  // it (0.7 m at 6.45 m) is lower there (0.93 - 0.23 * 10 / 6.5 = 0.58 m).
   const float behind = occ2.floorAt(10.2, 0.2);
-  EXPECT_GT(behind, 0.52f);
-  EXPECT_LT(behind, 0.62f);
+  EXPECT_NEAR(behind, 0.8f, 0.02f);
   EXPECT_TRUE(std::isinf(occ2.floorAt(0.1, 9.2)));  // behind the pillar
   EXPECT_TRUE(std::isfinite(cone.floorAt(0.1, 9.2)));
   EXPECT_TRUE(std::isfinite(occ2.floorAt(-0.1, -9.2)));  // the other side is open
@@ -517,6 +517,32 @@ TEST(SeenFloor, TheMapOccludesTheSweep) {
   EXPECT_GT(compared, 1500);
   c.azimuth_rays = 4;
   EXPECT_THROW(core::SeenFloor{c}, std::invalid_argument);
+}
+
+// A roof the map does not hold behind a wall it does (campus seed 1, 1364 s): the -7 deg beam
+// meets a flat roof at grazing incidence and seldom makes a cell, the wall face below it at a
+// steep one. A sensor 1.1 m over the roof's height passes over the wall's top edge and descends
+// across the roof: the claims behind the wall stay occluder_margin_m over its top, and without
+// the margin they reach into the roof.
+TEST(SeenFloor, NoClaimUnderARoofTheMapMissedBehindItsWall) {
+  TestGrid g(Vec3(-20, -20, 0), Vec3(20, 20, 12), 0.1);
+  g.addBox(Vec3(6.0, -10, 0.0), Vec3(6.05, 10, 8.85));  // the wall face, cells up to 8.9 m; the roof (9.0 m) not in the map
+  const Vec3 q(0.05, 0.05, 10.1);
+  for (const double margin : {0.2, 0.0}) {
+    SCOPED_TRACE(margin);
+    core::SeenFloorConfig c;
+    c.occluder_margin_m = margin;
+    core::SeenFloor f(c);
+    f.addSensorPose(q, &g);
+    // 10 m out the beam is at 10.1 - tan(7 deg) * 10 = 8.87 m, under the roof's top.
+    const float over_roof = f.floorAt(10.2, 0.2);
+    if (margin > 0) EXPECT_NEAR(over_roof, 9.1f, 0.02f);
+    else EXPECT_LT(over_roof, 9.0f);
+    EXPECT_NEAR(f.floorAt(3.2, 0.2), 10.1 - std::tan(7.0 * M_PI / 180.0) * 3.0, 0.05);  // before the wall: the cone
+  }
+  core::SeenFloorConfig bad;
+  bad.occluder_margin_m = -0.1;
+  EXPECT_THROW(core::SeenFloor{bad}, std::invalid_argument);
 }
 
 TEST(SeenFloor, TheMapOccludesTheUpwardBeams) {
