@@ -113,6 +113,24 @@ int run(int argc, char** argv) {
       std::printf("  (%+.1f,%+.1f) truth %.2f span [%.3f, %.3f] map %s\n", dx, dy, truthTop(p.x() + dx, p.y() + dy, p.z()),
                   floor.floorAt(p.x() + dx, p.y() + dy), floor.topAt(p.x() + dx, p.y() + dy),
                   mapCells(p.x() + dx, p.y() + dy, p.z() - 2.0, p.z() + 1.0).c_str());
+  // What a body of radius clearance_m at the point overlaps in the truth, and what the map
+  // holds of it (a collision the floor did not allow is the map's or the trajectory's).
+  const double rad = cfg.clearance_m;
+  const auto lo = world.grid.index(p - core::Vec3::Constant(rad)), hi = world.grid.index(p + core::Vec3::Constant(rad));
+  int overlapped = 0;
+  for (int iz = lo.z(); iz <= hi.z(); ++iz)
+    for (int iy = lo.y(); iy <= hi.y(); ++iy)
+      for (int ix = lo.x(); ix <= hi.x(); ++ix) {
+        if (!world.grid.inGrid(ix, iy, iz) || !world.grid.isOccupied(ix, iy, iz)) continue;
+        const core::Vec3 vmin = world.grid.bounds().min + core::Vec3(ix, iy, iz) * res;
+        const core::Vec3 c = vmin + core::Vec3::Constant(0.5 * res);
+        if ((p.cwiseMax(vmin).cwiseMin(vmin + core::Vec3::Constant(res)) - p).squaredNorm() >= rad * rad) continue;
+        if (++overlapped <= 20)
+          std::printf("  truth voxel at (%.2f, %.2f, %.2f) overlaps the body: map %s\n", c.x(), c.y(), c.z(),
+                      grid.isOccupied(c) ? "occupied" : (grid.inWindow(c) ? "not occupied" : "outside the window"));
+      }
+  std::printf("body of radius %.2f at the point: %d truth voxels overlapped; the map %s the centre (inflated layer)\n", rad, overlapped,
+              grid.isInflated(p) ? "inflates" : "does not inflate");
   return 0;
 }
 
