@@ -129,12 +129,14 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
       // 1364 s: claims from 141 s, 1.1 m over a roof edge at 9.0 m whose wall the map held to
       // 8.9 m, reached 8.5 m over the roof; the map held none of it).
       const auto k_low = static_cast<std::int64_t>(std::floor((q.z() + h * t_low) / res));
-      const auto k_deep = static_cast<std::int64_t>(std::floor((q.z() + h * t_low - (r - h) * slope_ - margin) / res));
+      const auto k_deep = cfg_.floor_behind_occluders
+                              ? static_cast<std::int64_t>(std::floor((q.z() + h * t_low - (r - h) * slope_ - margin) / res))
+                              : k_low;
       if (const auto k = occ.firstOccupiedInColumn(x, y, static_cast<int>(k_top), static_cast<int>(std::min(k_deep, k_top)))) {
         if (*k == k_top) ended = true;
         else {
           if (*k >= k_low) t_low = std::max(t_low, clearing(static_cast<double>(*k + 2) * res - q.z(), h, true));
-          behind = std::max(behind, static_cast<double>(*k + 1) * res + margin);
+          if (cfg_.floor_behind_occluders) behind = std::max(behind, static_cast<double>(*k + 1) * res + margin);
         }
       }
       // The lowest occupied cell between the sensor height and the highest beam lowers the

@@ -20,7 +20,8 @@
 // time, exactly the two stages the planner node times. The trajectory being flown passed to
 // the next replan is the bench's own previous one (the start state follows the recorded
 // odometry when the robot is farther than replan_deviation_m from it). As in the node the
-// planner sees the grid through the flight envelope: the seen floor (config defaults: the
+// planner sees the grid through the flight envelope: the seen floor (config defaults, in the forest
+// without the floor behind occluders as config/scenarios/forest.yaml: the
 // occluded sweep of every recorded pose 0.1 s apart, 1 s late, the body at once; swept
 // untimed) and, in campus and garage, the scenarios' flight band (0.5 m up); --no-seen-floor
 // plans on the bare grid.
@@ -407,7 +408,9 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
   core::ViewpointClusterSet set;
   const core::TimeNs period = core::fromSec(0.1), topo_period = core::fromSec(0.2);
   if (rec.steps.empty()) throw std::runtime_error(files.clusters + ": no steps");
-  core::SeenFloor floor{core::SeenFloorConfig{}};
+  core::SeenFloorConfig floor_cfg;
+  floor_cfg.floor_behind_occluders = files.world != "forest";  // config/scenarios/forest.yaml
+  core::SeenFloor floor{floor_cfg};
   const double band_min = files.world == "forest" ? -1e4 : 0.5, band_max = files.world == "campus" ? 25.0 : 1e4;
   const core::FlightEnvelopeQuery envelope(grid, band_min, band_max, seen_floor ? &floor : nullptr);
   core::TimeNs t = rec.steps.front().delta.stamp_ns;

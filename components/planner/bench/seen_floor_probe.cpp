@@ -16,6 +16,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "flight_replay.h"
 #include "slider/core/seen_floor.h"
@@ -88,11 +89,39 @@ int run(int argc, char** argv) {
     prev_lo = lo;
     prev_hi = hi;
   };
+  // The truth voxels a body of radius clearance_m at the point overlaps (what it hit, if it
+  // collided), and over the replay when the map held each (a collision the floor did not allow
+  // is the map's: never held, or forgotten when the window slid away).
+  const double rad = cfg.clearance_m;
+  std::vector<core::Vec3> hit;
+  {
+    const auto lo = world.grid.index(p - core::Vec3::Constant(rad)), hi = world.grid.index(p + core::Vec3::Constant(rad));
+    for (int iz = lo.z(); iz <= hi.z(); ++iz)
+      for (int iy = lo.y(); iy <= hi.y(); ++iy)
+        for (int ix = lo.x(); ix <= hi.x(); ++ix) {
+          if (!world.grid.inGrid(ix, iy, iz) || !world.grid.isOccupied(ix, iy, iz)) continue;
+          const core::Vec3 vmin = world.grid.bounds().min + core::Vec3(ix, iy, iz) * res;
+          if ((p.cwiseMax(vmin).cwiseMin(vmin + core::Vec3::Constant(res)) - p).squaredNorm() < rad * rad)
+            hit.push_back(vmin + core::Vec3::Constant(0.5 * res));
+        }
+  }
+  std::vector<int> held(hit.size(), -1);  // -1 unknown yet, 0 not held, 1 held
+  auto trackHeld = [&](core::TimeNs t) {
+    for (std::size_t i = 0; i < hit.size() && i < 20; ++i) {
+      const int now = grid.isOccupied(hit[i]) ? 1 : 0;
+      if (now == held[i]) continue;
+      if (held[i] >= 0 || now == 1)
+        std::printf("map t=%.2f: truth voxel (%.2f, %.2f, %.2f) %s%s\n", core::toSec(t), hit[i].x(), hit[i].y(), hit[i].z(),
+                    now ? "occupied" : "no longer occupied", now || grid.inWindow(hit[i]) ? "" : " (outside the window)");
+      held[i] = now;
+    }
+  };
   std::deque<std::pair<core::TimeNs, core::Vec3>> pending;
   core::TimeNs last_sweep = 0;
   bool swept = false;
   while (!feed.done() && feed.nextStamp() <= t_end) {
-    feed.feedUntil(feed.nextStamp(), grid, [&](const core::Odometry& o) {
+    const core::TimeNs t_fed = feed.nextStamp();
+    const auto fed = feed.feedUntil(t_fed, grid, [&](const core::Odometry& o) {
       if (swept && o.stamp_ns - last_sweep < core::fromSec(0.1)) return;  // planner.seen_floor.sweep_period_s
       last_sweep = o.stamp_ns;
       swept = true;
@@ -105,6 +134,7 @@ int run(int argc, char** argv) {
       floor.addBody(o.pose_w.position);
       report(false, o.stamp_ns, o.pose_w.position);
     });
+    if (fed.updates > 0) trackHeld(t_fed);
   }
   if (feed.rejected() > 0) std::printf("map updates rejected: %zu (%s)\n", feed.rejected(), feed.firstError().c_str());
   std::printf("at t=%.2f, around (%.2f, %.2f): truth top under z %.2f, span, map cells in [z-2, z+1]\n", t_end_s, p.x(), p.y(), p.z());
@@ -113,24 +143,11 @@ int run(int argc, char** argv) {
       std::printf("  (%+.1f,%+.1f) truth %.2f span [%.3f, %.3f] map %s\n", dx, dy, truthTop(p.x() + dx, p.y() + dy, p.z()),
                   floor.floorAt(p.x() + dx, p.y() + dy), floor.topAt(p.x() + dx, p.y() + dy),
                   mapCells(p.x() + dx, p.y() + dy, p.z() - 2.0, p.z() + 1.0).c_str());
-  // What a body of radius clearance_m at the point overlaps in the truth, and what the map
-  // holds of it (a collision the floor did not allow is the map's or the trajectory's).
-  const double rad = cfg.clearance_m;
-  const auto lo = world.grid.index(p - core::Vec3::Constant(rad)), hi = world.grid.index(p + core::Vec3::Constant(rad));
-  int overlapped = 0;
-  for (int iz = lo.z(); iz <= hi.z(); ++iz)
-    for (int iy = lo.y(); iy <= hi.y(); ++iy)
-      for (int ix = lo.x(); ix <= hi.x(); ++ix) {
-        if (!world.grid.inGrid(ix, iy, iz) || !world.grid.isOccupied(ix, iy, iz)) continue;
-        const core::Vec3 vmin = world.grid.bounds().min + core::Vec3(ix, iy, iz) * res;
-        const core::Vec3 c = vmin + core::Vec3::Constant(0.5 * res);
-        if ((p.cwiseMax(vmin).cwiseMin(vmin + core::Vec3::Constant(res)) - p).squaredNorm() >= rad * rad) continue;
-        if (++overlapped <= 20)
-          std::printf("  truth voxel at (%.2f, %.2f, %.2f) overlaps the body: map %s\n", c.x(), c.y(), c.z(),
-                      grid.isOccupied(c) ? "occupied" : (grid.inWindow(c) ? "not occupied" : "outside the window"));
-      }
-  std::printf("body of radius %.2f at the point: %d truth voxels overlapped; the map %s the centre (inflated layer)\n", rad, overlapped,
-              grid.isInflated(p) ? "inflates" : "does not inflate");
+  for (const core::Vec3& c : hit)
+    std::printf("  truth voxel (%.2f, %.2f, %.2f) overlaps the body: map %s\n", c.x(), c.y(), c.z(),
+                grid.isOccupied(c) ? "occupied" : (grid.inWindow(c) ? "not occupied" : "outside the window"));
+  std::printf("body of radius %.2f at the point: %zu truth voxels overlapped; the map %s the centre (inflated layer)\n", rad,
+              hit.size(), grid.isInflated(p) ? "inflates" : "does not inflate");
   return 0;
 }
 

@@ -52,6 +52,7 @@ class PlannerNode {
     sf.get("clearance_m", sf_cfg.clearance_m, {-10.0, 10.0}, "m");
     sf.get("sweep_period_s", sweep_period_s_, {0.0, 10.0}, "s");
     sf.get("sweep_delay_s", sf_cfg.sweep_delay_s, {0.0, 10.0}, "s");
+    sf.get("floor_behind_occluders", sf_cfg.floor_behind_occluders);
     sf.get("occluder_margin_m", sf_cfg.occluder_margin_m, {0.0, 5.0}, "m");
     sf.get("forget_outside_window", forget_outside_window_);
     sf.get("occluded_by_map", floor_occluded_);

@@ -522,22 +522,24 @@ TEST(SeenFloor, TheMapOccludesTheSweep) {
 // A roof the map does not hold behind a wall it does (campus seed 1, 1364 s): the -7 deg beam
 // meets a flat roof at grazing incidence and seldom makes a cell, the wall face below it at a
 // steep one. A sensor 1.1 m over the roof's height passes over the wall's top edge and descends
-// across the roof: the claims behind the wall stay occluder_margin_m over its top, and without
-// the margin they reach into the roof.
+// across the roof: the claims behind the wall stay occluder_margin_m over its top; with
+// floor_behind_occluders off (the forest scenario) or no margin they reach into the roof.
 TEST(SeenFloor, NoClaimUnderARoofTheMapMissedBehindItsWall) {
   TestGrid g(Vec3(-20, -20, 0), Vec3(20, 20, 12), 0.1);
   g.addBox(Vec3(6.0, -10, 0.0), Vec3(6.05, 10, 8.85));  // the wall face, cells up to 8.9 m; the roof (9.0 m) not in the map
   const Vec3 q(0.05, 0.05, 10.1);
-  for (const double margin : {0.2, 0.0}) {
-    SCOPED_TRACE(margin);
+  for (const auto& [behind, margin] : {std::pair{true, 0.2}, std::pair{true, 0.0}, std::pair{false, 0.2}}) {
+    SCOPED_TRACE(::testing::Message() << "behind " << behind << " margin " << margin);
     core::SeenFloorConfig c;
+    c.floor_behind_occluders = behind;
     c.occluder_margin_m = margin;
     core::SeenFloor f(c);
     f.addSensorPose(q, &g);
     // 10 m out the beam is at 10.1 - tan(7 deg) * 10 = 8.87 m, under the roof's top.
     const float over_roof = f.floorAt(10.2, 0.2);
-    if (margin > 0) EXPECT_NEAR(over_roof, 9.1f, 0.02f);
-    else EXPECT_LT(over_roof, 9.0f);
+    if (behind && margin > 0) EXPECT_NEAR(over_roof, 9.1f, 0.02f);
+    else if (behind) EXPECT_NEAR(over_roof, 8.9f, 0.02f);  // the wall's top, a cell under the roof's
+    else EXPECT_NEAR(over_roof, 10.1 - std::tan(7.0 * M_PI / 180.0) * 10.0, 0.05);  // the beam
     EXPECT_NEAR(f.floorAt(3.2, 0.2), 10.1 - std::tan(7.0 * M_PI / 180.0) * 3.0, 0.05);  // before the wall: the cone
   }
   core::SeenFloorConfig bad;

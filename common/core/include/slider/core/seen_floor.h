@@ -34,7 +34,7 @@
 // asks the map a column range per ray step (OccupancyQuery::firstOccupiedInColumn).
 // Obstacles the map does not hold do not occlude (a branch hit once, hits_to_occupy 2), but
 // behind an occupied cell a ray passed over (as deep under it as the lowest beam can still
-// descend) no claim goes under the cell's top + occluder_margin_m: a flat roof is met only at
+// descend) no claim goes under the cell's top + occluder_margin_m (floor_behind_occluders): a flat roof is met only at
 // the -7 deg beam's grazing incidence and seldom makes a cell, its wall does (campus seed 1,
 // 1364 s: claims 0.5 m into a roof at 9.0 m the map did not hold, its wall it held to 8.9 m).
 // Tiles of 16 x 16 columns in a hash. The floor must only claim what the map still knows:
@@ -67,7 +67,8 @@ struct SeenFloorConfig {
   double clearance_m = 0.3;        // [-10, 10]: how far above the floor the robot centre must stay (< 0: below)
   int azimuth_rays = 720;          // [8, 7200]: rays per pose of the occluded sweep (0.5 deg: 0.11 m apart at 13 m)
   double sweep_delay_s = 1.0;      // [0, 10]: addPose sweeps a pose's beams this late (the body at once)
-  double occluder_margin_m = 0.2;  // [0, 5]: behind an occupied cell a ray passed over, no claim under its top + this
+  bool floor_behind_occluders = true;  // behind an occupied cell a ray passed over, no claim under its top + occluder_margin_m
+  double occluder_margin_m = 0.2;  // [0, 5]
   void validate() const;           // throws std::invalid_argument naming the field
 };
 
