@@ -242,13 +242,15 @@ void SeenFloor::addBody(const Vec3& q) {
   });
 }
 
-void SeenFloor::addPose(TimeNs stamp_ns, const Vec3& q, const OccupancyQuery* occluders) {
+void SeenFloor::addPose(TimeNs stamp_ns, const Vec3& q, const OccupancyQuery* occluders,
+                        const std::function<void(TimeNs, const Vec3&)>& on_swept) {
   if (!allFinite(q)) throw std::invalid_argument("SeenFloor::addPose: sensor position is not finite");
   if (!pending_.empty() && stamp_ns < pending_.back().first) pending_.clear();
   pending_.emplace_back(stamp_ns, q);
   const auto delay = static_cast<TimeNs>(cfg_.sweep_delay_s * 1e9);
   while (!pending_.empty() && pending_.front().first <= stamp_ns - delay) {
     addSensorPose(pending_.front().second, occluders);
+    if (on_swept) on_swept(pending_.front().first, pending_.front().second);
     pending_.pop_front();
   }
   addBody(q);

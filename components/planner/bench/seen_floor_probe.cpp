@@ -11,7 +11,6 @@
 //   seen_floor_probe DIR WORLD SEED X,Y,Z T_END_S
 #include <cmath>
 #include <cstdio>
-#include <deque>
 #include <exception>
 #include <iostream>
 #include <sstream>
@@ -94,20 +93,13 @@ int run(int argc, char** argv) {
   // is the map's: never held, or forgotten when the window slid away).
   const double rad = cfg.clearance_m;
   std::vector<core::Vec3> hit;
-  {
-    const auto lo = world.grid.index(p - core::Vec3::Constant(rad)), hi = world.grid.index(p + core::Vec3::Constant(rad));
-    for (int iz = lo.z(); iz <= hi.z(); ++iz)
-      for (int iy = lo.y(); iy <= hi.y(); ++iy)
-        for (int ix = lo.x(); ix <= hi.x(); ++ix) {
-          if (!world.grid.inGrid(ix, iy, iz) || !world.grid.isOccupied(ix, iy, iz)) continue;
-          const core::Vec3 vmin = world.grid.bounds().min + core::Vec3(ix, iy, iz) * res;
-          if ((p.cwiseMax(vmin).cwiseMin(vmin + core::Vec3::Constant(res)) - p).squaredNorm() < rad * rad)
-            hit.push_back(vmin + core::Vec3::Constant(0.5 * res));
-        }
-  }
+  world.grid.forEachOccupiedInSphere(p, rad, [&](const core::Vec3i& v) {
+    hit.push_back(world.grid.bounds().min + (v.cast<double>() + core::Vec3::Constant(0.5)) * res);
+    return true;
+  });
   std::vector<int> held(hit.size(), -1);  // -1 unknown yet, 0 not held, 1 held
   auto trackHeld = [&](core::TimeNs t) {
-    for (std::size_t i = 0; i < hit.size() && i < 20; ++i) {
+    for (std::size_t i = 0; i < hit.size(); ++i) {
       const int now = grid.isOccupied(hit[i]) ? 1 : 0;
       if (now == held[i]) continue;
       if (held[i] >= 0 || now == 1)
@@ -116,7 +108,6 @@ int run(int argc, char** argv) {
       held[i] = now;
     }
   };
-  std::deque<std::pair<core::TimeNs, core::Vec3>> pending;
   core::TimeNs last_sweep = 0;
   bool swept = false;
   while (!feed.done() && feed.nextStamp() <= t_end) {
@@ -125,13 +116,7 @@ int run(int argc, char** argv) {
       if (swept && o.stamp_ns - last_sweep < core::fromSec(0.1)) return;  // planner.seen_floor.sweep_period_s
       last_sweep = o.stamp_ns;
       swept = true;
-      pending.emplace_back(o.stamp_ns, o.pose_w.position);
-      while (!pending.empty() && pending.front().first <= o.stamp_ns - core::fromSec(cfg.sweep_delay_s)) {
-        floor.addSensorPose(pending.front().second, &grid);
-        report(true, pending.front().first, pending.front().second);
-        pending.pop_front();
-      }
-      floor.addBody(o.pose_w.position);
+      floor.addPose(o.stamp_ns, o.pose_w.position, &grid, [&](core::TimeNs t, const core::Vec3& q) { report(true, t, q); });
       report(false, o.stamp_ns, o.pose_w.position);
     });
     if (fed.updates > 0) trackHeld(t_fed);

@@ -138,19 +138,9 @@ bool VoxelWorld::anyOccupied(const Vec3i& lo, const Vec3i& hi) const {
 
 bool VoxelWorld::sphereCollides(const Vec3& c_w, double radius_m) const {
   if (!c_w.allFinite()) return true;
-  const Vec3i lo = index(c_w - Vec3::Constant(radius_m));
-  const Vec3i hi = index(c_w + Vec3::Constant(radius_m));
-  if (!anyOccupied(lo, hi)) return false;
-  const double r2 = radius_m * radius_m;
-  for (int iz = lo.z(); iz <= hi.z(); ++iz)
-    for (int iy = lo.y(); iy <= hi.y(); ++iy)
-      for (int ix = lo.x(); ix <= hi.x(); ++ix) {
-        if (!isOccupied(ix, iy, iz)) continue;
-        const Vec3 vmin = bounds_.min + Vec3(ix, iy, iz) * res_;
-        const Vec3 q = c_w.cwiseMax(vmin).cwiseMin(vmin + Vec3::Constant(res_));
-        if ((q - c_w).squaredNorm() < r2) return true;
-      }
-  return false;
+  bool hit = false;
+  forEachOccupiedInSphere(c_w, radius_m, [&](const Vec3i&) { return !(hit = true); });
+  return hit;
 }
 
 std::size_t VoxelWorld::occupiedCount() const {

@@ -47,6 +47,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <limits>
 #include <unordered_map>
 #include <vector>
@@ -90,8 +91,11 @@ class SeenFloor {
   // own scan hit, 2 hits occupy and map updates lag; campus seed 1, 89 s, claims under a roof
   // first seen that instant). Poses older than the delay are swept now, then the body again
   // (a late sweep must not replace the current body's span). A stamp before the previous one
-  // (a restarted clock) drops the waiting poses. Throws std::invalid_argument when not finite.
-  void addPose(TimeNs stamp_ns, const Vec3& sensor_w, const OccupancyQuery* occluders = nullptr);
+  // (a restarted clock) drops the waiting poses. on_swept (may be empty) is called with each
+  // waiting pose right after its beams are swept (tools that trace which pose claimed what).
+  // Throws std::invalid_argument when not finite.
+  void addPose(TimeNs stamp_ns, const Vec3& sensor_w, const OccupancyQuery* occluders = nullptr,
+               const std::function<void(TimeNs, const Vec3&)>& on_swept = {});
   [[nodiscard]] std::size_t pendingPoses() const { return pending_.size(); }
   // Forgets every column not entirely inside the xy extent of box_w (e.g. the map window).
   void forgetOutside(const Aabb& box_w);

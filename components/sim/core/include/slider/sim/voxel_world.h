@@ -73,6 +73,23 @@ class VoxelWorld {
   [[nodiscard]] bool anyOccupied(const Vec3i& lo, const Vec3i& hi) const;
   // True when a sphere (centre, radius) overlaps an occupied voxel.
   [[nodiscard]] bool sphereCollides(const Vec3& c_w, double radius_m) const;
+  // Calls f(voxel index) for every occupied voxel a sphere (finite centre, radius) overlaps
+  // (its box strictly nearer than the radius); stops when f returns false.
+  template <class F>
+  void forEachOccupiedInSphere(const Vec3& c_w, double radius_m, F&& f) const {
+    const Vec3i lo = index(c_w - Vec3::Constant(radius_m));
+    const Vec3i hi = index(c_w + Vec3::Constant(radius_m));
+    if (!anyOccupied(lo, hi)) return;
+    const double r2 = radius_m * radius_m;
+    for (int iz = lo.z(); iz <= hi.z(); ++iz)
+      for (int iy = lo.y(); iy <= hi.y(); ++iy)
+        for (int ix = lo.x(); ix <= hi.x(); ++ix) {
+          if (!isOccupied(ix, iy, iz)) continue;
+          const Vec3 vmin = bounds_.min + Vec3(ix, iy, iz) * res_;
+          const Vec3 q = c_w.cwiseMax(vmin).cwiseMin(vmin + Vec3::Constant(res_));
+          if ((q - c_w).squaredNorm() < r2 && !f(Vec3i(ix, iy, iz))) return;
+        }
+  }
 
   // First occupied voxel along the ray within max_range (3D DDA, Amanatides & Woo). dir need
   // not be unit (it is normalised). An origin inside an occupied voxel hits at distance 0.
