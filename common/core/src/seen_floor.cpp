@@ -191,38 +191,73 @@ void SeenFloor::invalidateCaches() {
   last_disc_valid_ = false;
 }
 
-bool SeenFloor::allows(const Vec3& p) const {
-  const double bottom = p.z() - cfg_.clearance_m;
+SeenFloor::Span SeenFloor::discSpan(double x, double y) const {
   const double rad = std::max(cfg_.clearance_m, 0.0), c = cfg_.column_m;
-  auto spanOf = [&](std::int64_t cx, std::int64_t cy) {
-    return spanAt((static_cast<double>(cx) + 0.5) * c, (static_cast<double>(cy) + 0.5) * c);
+  const Vec3 p(x, y, 0.0);
+  Span all{-std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
+  auto meet = [&](std::int64_t cx, std::int64_t cy) {
+    const Span s = spanAt((static_cast<double>(cx) + 0.5) * c, (static_cast<double>(cy) + 0.5) * c);
+    all.lo = std::max(all.lo, s.lo);
+    all.hi = std::min(all.hi, s.hi);
+    return true;
   };
-  DiscKey key{column(p.x() - rad), column(p.y() - rad), column(p.x() + rad), column(p.y() + rad), 0};
+  DiscKey key{column(x - rad), column(y - rad), column(x + rad), column(y + rad), 0};
   const std::int64_t nx = key.x1 - key.x0 + 1, ny = key.y1 - key.y0 + 1;
   if (nx * ny > 64) {  // a disc over many columns: no cache
-    return forEachBodyColumn(p, [&](std::int64_t cx, std::int64_t cy) {
-      const Span s = spanOf(cx, cy);
-      return bottom >= static_cast<double>(s.lo) && bottom <= static_cast<double>(s.hi);
-    });
+    forEachBodyColumn(p, meet);
+    return all;
   }
   forEachBodyColumn(p, [&](std::int64_t cx, std::int64_t cy) {
     key.mask |= std::uint64_t{1} << static_cast<unsigned>((cy - key.y0) * nx + (cx - key.x0));
     return true;
   });
   if (!last_disc_valid_ || !(key == last_disc_)) {
-    Span all{-std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
     for (std::int64_t j = 0; j < ny; ++j)
-      for (std::int64_t i = 0; i < nx; ++i) {
-        if (!(key.mask >> static_cast<unsigned>(j * nx + i) & 1U)) continue;
-        const Span s = spanOf(key.x0 + i, key.y0 + j);
-        all.lo = std::max(all.lo, s.lo);
-        all.hi = std::min(all.hi, s.hi);
-      }
+      for (std::int64_t i = 0; i < nx; ++i)
+        if (key.mask >> static_cast<unsigned>(j * nx + i) & 1U) meet(key.x0 + i, key.y0 + j);
     last_disc_ = key;
     last_disc_span_ = all;
     last_disc_valid_ = true;
   }
-  return bottom >= static_cast<double>(last_disc_span_.lo) && bottom <= static_cast<double>(last_disc_span_.hi);
+  return last_disc_span_;
+}
+
+bool SeenFloor::allows(const Vec3& p) const {
+  const Span s = discSpan(p.x(), p.y());
+  const double bottom = p.z() - cfg_.clearance_m;
+  return bottom >= static_cast<double>(s.lo) && bottom <= static_cast<double>(s.hi);
+}
+
+bool SeenFloor::allowsBox(const Aabb& b, double step) const {
+  if (!b.min.allFinite() || !b.max.allFinite()) return false;
+  const BoxLattice l(b, step);
+  const double rad = std::max(cfg_.clearance_m, 0.0), c = cfg_.column_m;
+  // forEachBodyColumn per axis: the columns column(v - rad) .. column(v + rad) of each sample
+  // v, each with its least squared distance to a sample that reaches it. A column is touched
+  // by some point's disc when its x and y least distances add up to at most rad^2.
+  auto axis = [&](int k, std::vector<double>& d2) {
+    const std::int64_t c0 = column(l.at(k, 0) - rad), c1 = column(l.at(k, l.n[k]) + rad);
+    d2.assign(static_cast<std::size_t>(c1 - c0 + 1), std::numeric_limits<double>::infinity());
+    for (int i = 0; i <= l.n[k]; ++i) {
+      const double v = l.at(k, i);
+      for (std::int64_t cc = column(v - rad), ce = column(v + rad); cc <= ce; ++cc) {
+        const double lo = static_cast<double>(cc) * c, d = std::clamp(v, lo, lo + c) - v;
+        double& slot = d2[static_cast<std::size_t>(cc - c0)];
+        slot = std::min(slot, d * d);
+      }
+    }
+    return c0;
+  };
+  const std::int64_t x0 = axis(0, box_dx2_), y0 = axis(1, box_dy2_);
+  const double lo_bottom = b.min.z() - cfg_.clearance_m, hi_bottom = b.max.z() - cfg_.clearance_m;
+  for (std::size_t j = 0; j < box_dy2_.size(); ++j)
+    for (std::size_t i = 0; i < box_dx2_.size(); ++i) {
+      if (box_dx2_[i] + box_dy2_[j] > rad * rad) continue;
+      const Span s = spanAt((static_cast<double>(x0 + static_cast<std::int64_t>(i)) + 0.5) * c,
+                            (static_cast<double>(y0 + static_cast<std::int64_t>(j)) + 0.5) * c);
+      if (!(lo_bottom >= static_cast<double>(s.lo) && hi_bottom <= static_cast<double>(s.hi))) return false;
+    }
+  return true;
 }
 
 void SeenFloor::addBody(const Vec3& q) {

@@ -162,6 +162,13 @@ std::optional<int> GridReplica::firstOccupiedInColumn(double x_w, double y_w, in
   const Vec3i g = grid_->index().toGlobal(Vec3(x_w, y_w, 0.0));
   return grid_->firstOccupiedInColumn(g.x(), g.y(), k_from, k_to);
 }
+bool GridReplica::boxFree(const Aabb& b) const {
+  requireInflation("boxFree");
+  if (!b.min.allFinite() || !b.max.allFinite()) return false;
+  if (!grid_) return true;
+  const SlidingIndex& idx = grid_->index();
+  return !grid_->anyInflatedIn(IndexBox{idx.toGlobal(b.min), idx.toGlobal(b.max)});
+}
 Aabb GridReplica::windowBounds() const { return grid_ ? grid_->index().bounds() : Aabb{}; }
 std::optional<RayHit> GridReplica::raycast(const Vec3& origin_w, const Vec3& dir_w, double max_range_m,
                                            bool inflated) const {

@@ -263,6 +263,31 @@ std::optional<int> OccupancyGrid::firstOccupiedInColumn(int gx, int gy, int k_fr
   return scan(lo, first_end);
 }
 
+bool OccupancyGrid::anyInflatedIn(const IndexBox& box) const {
+  const IndexBox b = box.intersect(index_.window());
+  if (b.empty()) return false;
+  const Vec3i& size = index_.size();
+  const int sz = size.z();
+  // [b.min.z, b.max.z] holds at most size.z cells: slots s_lo .. s_lo + n - 1, wrapping once.
+  const int s_lo = posMod(b.min.z(), sz), n = b.max.z() - b.min.z() + 1;
+  const int run1 = std::min(n, sz - s_lo), run2 = n - run1;
+  auto anyNonZero = [&](std::size_t a, int len) {
+    if (wide_) return std::any_of(counts16_.begin() + static_cast<std::ptrdiff_t>(a),
+                                  counts16_.begin() + static_cast<std::ptrdiff_t>(a) + len, [](std::uint16_t c) { return c != 0; });
+    return std::any_of(counts8_.begin() + static_cast<std::ptrdiff_t>(a),
+                       counts8_.begin() + static_cast<std::ptrdiff_t>(a) + len, [](std::uint8_t c) { return c != 0; });
+  };
+  for (int gx = b.min.x(); gx <= b.max.x(); ++gx) {
+    const int lx = posMod(gx, size.x());
+    for (int gy = b.min.y(); gy <= b.max.y(); ++gy) {
+      const std::size_t base = index_.addressLocal(Vec3i(lx, posMod(gy, size.y()), 0));
+      if (anyNonZero(base + static_cast<std::size_t>(s_lo), run1)) return true;
+      if (run2 > 0 && anyNonZero(base, run2)) return true;
+    }
+  }
+  return false;
+}
+
 GridMemory OccupancyGrid::memoryBytes() const {
   GridMemory m;
   m.occupancy_bytes = bits_.capacity() * sizeof(std::uint64_t);

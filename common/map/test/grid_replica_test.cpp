@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
 namespace slider::map {
@@ -224,6 +225,40 @@ TEST(GridReplica, ColumnQueryAgreesWithTheCellByCellDefault) {
   EXPECT_EQ(q.firstOccupiedInColumn(0.15, -0.05, 8, -3), 7);  // downwards: the highest first
   EXPECT_EQ(q.firstOccupiedInColumn(0.15, -0.05, -3, 8), -2);
   EXPECT_EQ(q.firstOccupiedInColumn(std::nan(""), 0.0, 0, 5), std::nullopt);
+}
+
+TEST(GridReplica, BoxQueryAgreesWithTheLatticeDefault) {
+  // The override scans each column's z run of inflation counts (wrapping in the ring buffer);
+  // the interface's default asks isInflated on a lattice at the resolution. Narrow (8-bit)
+  // and wide (16-bit, kernel > 255 cells) counts, a window whose slots wrap on every axis.
+  for (const double radius : {0.2, 0.5}) {
+    GridReplica r;
+    EXPECT_TRUE(r.boxFree(Aabb{Vec3::Zero(), Vec3::Ones()}));  // no map yet: unknown is free
+    auto k = base(1, true);
+    k.inflation_radius_m = radius;
+    k.window_center_i = Vec3i(7, -5, 4);
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<int> ux(-3, 17), uy(-15, 5), uz(-1, 9);
+    for (int n = 0; n < 12; ++n) add(k.occupied_added, Vec3i(ux(rng), uy(rng), uz(rng)));
+    ASSERT_TRUE(r.applyUpdate(k).ok());
+    const core::OccupancyQuery& q = r;
+    std::uniform_real_distribution<double> px(-0.6, 2.0), py(-1.8, 0.8), pz(-0.4, 1.2), ext(0.0, 0.7);
+    int free = 0, blocked = 0;
+    for (int n = 0; n < 3000; ++n) {
+      Aabb b;
+      b.min = Vec3(px(rng), py(rng), pz(rng));
+      b.max = b.min + Vec3(ext(rng), ext(rng), ext(rng));
+      if (n % 3 == 0) b.max.z() = b.min.z();  // a slab, as the corridor grows
+      const bool want = q.core::OccupancyQuery::boxFree(b);
+      ASSERT_EQ(q.boxFree(b), want) << radius << " " << b.min.transpose() << " / " << b.max.transpose();
+      (want ? free : blocked)++;
+    }
+    EXPECT_GT(free, 100) << radius;
+    EXPECT_GT(blocked, 100) << radius;
+    EXPECT_FALSE(q.boxFree(Aabb{Vec3(std::nan(""), 0, 0), Vec3::Ones()}));
+  }
+  GridReplica bare(ReplicaLayers::kOccupancyOnly);
+  EXPECT_THROW((void)bare.boxFree(Aabb{Vec3::Zero(), Vec3::Ones()}), std::logic_error);
 }
 
 }  // namespace

@@ -89,23 +89,6 @@ double inflatedDepth(const core::OccupancyQuery& map, const Vec3& p, double max_
   return best;
 }
 
-// Every cell touching the box is free (lattice at resolution incl. both faces).
-bool boxFree(const Aabb& b, const core::OccupancyQuery& map, double res) {
-  auto steps = [&](int k) { return static_cast<int>(std::ceil((b.max[k] - b.min[k]) / res - 1e-9)); };
-  const int nx = steps(0), ny = steps(1), nz = steps(2);
-  for (int i = 0; i <= nx; ++i) {
-    const double x = std::min(b.min.x() + i * res, b.max.x());
-    for (int j = 0; j <= ny; ++j) {
-      const double y = std::min(b.min.y() + j * res, b.max.y());
-      for (int k = 0; k <= nz; ++k) {
-        const double z = std::min(b.min.z() + k * res, b.max.z());
-        if (map.isInflated(Vec3(x, y, z))) return false;
-      }
-    }
-  }
-  return true;
-}
-
 // Splits segment a-b recursively until every piece's bounding box is free (pieces no shorter
 // than twice the map resolution). Appends the pieces' end points to *ends when given.
 bool seedBoxes(const Vec3& a, const Vec3& b, const core::OccupancyQuery& map, std::vector<std::pair<Vec3, Vec3>>* out,
@@ -113,7 +96,7 @@ bool seedBoxes(const Vec3& a, const Vec3& b, const core::OccupancyQuery& map, st
   Aabb seed;
   seed.extend(a);
   seed.extend(b);
-  if (boxFree(seed, map, map.resolution())) {
+  if (map.boxFree(seed)) {
     if (out) out->push_back({a, b});
     return true;
   }
@@ -346,11 +329,10 @@ std::vector<Vec3> LocalPlanner::guidePath(const Vec3& start, const Vec3& goal, c
   // A cell is free when every map cell touching its cube is free: then any straight move
   // between two free neighbours stays in the union of their cubes and can be boxed.
   const double half = 0.5 * res;
-  const double mres = map.resolution();
   auto blocked = [&](std::size_t l) {
     if (!(state[l] & 1)) {
       const Vec3 c = center(l);
-      const bool b = map.isInflated(c) || !boxFree(Aabb{c - Vec3::Constant(half), c + Vec3::Constant(half)}, map, mres);
+      const bool b = map.isInflated(c) || !map.boxFree(Aabb{c - Vec3::Constant(half), c + Vec3::Constant(half)});
       state[l] |= static_cast<std::uint8_t>(1 | (b ? 2 : 0));
     }
     return (state[l] & 2) != 0;
@@ -452,7 +434,7 @@ std::vector<Aabb> LocalPlanner::corridor(const std::vector<Vec3>& path, const co
           if (nv < seed.min[ax] - cfg_.corridor_max_grow_m || nv < win.min[ax]) { can[f] = false; continue; }
           slab.min[ax] = slab.max[ax] = nv;
         }
-        if (!boxFree(slab, map, res)) { can[f] = false; continue; }
+        if (!map.boxFree(slab)) { can[f] = false; continue; }
         if (up) b.max[ax] = slab.max[ax]; else b.min[ax] = slab.min[ax];
         any = true;
       }
@@ -535,7 +517,7 @@ LocalPlanResult LocalPlanner::plan(const PlanStart& start, const std::vector<Vec
   // A* cells around a point are free (the goal's and the via's test).
   const double hc = 0.5 * std::max(cfg_.astar_resolution_m, map.resolution());
   auto cellFree = [&](const Vec3& p) {
-    return !map.isInflated(p) && boxFree(Aabb{p - Vec3::Constant(hc), p + Vec3::Constant(hc)}, map, map.resolution());
+    return !map.isInflated(p) && map.boxFree(Aabb{p - Vec3::Constant(hc), p + Vec3::Constant(hc)});
   };
   // The via: a vertex of the reference before the local goal. Not free: the reference ends
   // there (the local goal walks back from it below).

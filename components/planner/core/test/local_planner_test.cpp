@@ -709,6 +709,38 @@ TEST(FlightEnvelopeQuery, SpaceBelowTheSeenFloorIsInflatedButVisible) {
   EXPECT_TRUE(env.lineFree(Vec3(10, 0, 2.8), Vec3(-10, 0, 2.8), true));
 }
 
+TEST(FlightEnvelopeQuery, BoxQueryAgreesWithTheLatticeDefault) {
+  // The envelope's box test checks the band at the box's bottom and top and the seen floor
+  // over the union of the lattice points' discs (SeenFloor::allowsBox), then the base map's
+  // box test; the interface's default asks isInflated (band, floor, map) at every lattice point.
+  TestGrid g = openGrid();
+  for (int i = -8; i <= 8; ++i) g.setOccupied(Vec3(1.0, 0.1 * i, 1.2));
+  g.inflate(0.3);
+  core::SeenFloor f{core::SeenFloorConfig{}};
+  f.addSensorPose(Vec3(0, 0, 2.5));
+  f.addSensorPose(Vec3(4, 1, 1.6));
+  const core::FlightEnvelopeQuery env(g, 0.5, 3.5, &f);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> px(-3.0, 7.0), py(-3.0, 3.0), pz(0.2, 3.8), ext(0.0, 1.2);
+  int free = 0, blocked = 0;
+  for (int n = 0; n < 4000; ++n) {
+    core::Aabb b;
+    b.min = Vec3(px(rng), py(rng), pz(rng));
+    b.max = b.min + Vec3(ext(rng), ext(rng), ext(rng));
+    const bool want = env.core::OccupancyQuery::boxFree(b);
+    ASSERT_EQ(env.boxFree(b), want) << b.min.transpose() << " / " << b.max.transpose();
+    (want ? free : blocked)++;
+    bool every = true;  // allowsBox = allows at every lattice point
+    const core::BoxLattice l(b, 0.1);
+    for (int i = 0; i <= l.n[0] && every; ++i)
+      for (int j = 0; j <= l.n[1] && every; ++j)
+        for (int k = 0; k <= l.n[2] && every; ++k) every = f.allows(Vec3(l.at(0, i), l.at(1, j), l.at(2, k)));
+    ASSERT_EQ(f.allowsBox(b, 0.1), every) << b.min.transpose() << " / " << b.max.transpose();
+  }
+  EXPECT_GT(free, 200);
+  EXPECT_GT(blocked, 200);
+}
+
 TEST(LocalPlanner, DescendsOnlyIntoSpaceTheFovHasSwept) {
   // A goal 1.5 m below and 3 m ahead. Swept only from the start, the goal column's floor is
   // 2.13 m: the local goal moves back toward the start to allowed space and the trajectory

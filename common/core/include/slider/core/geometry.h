@@ -73,6 +73,19 @@ struct Aabb {
   bool operator==(const Aabb& o) const { return min == o.min && max == o.max; }
 };
 
+// The lattice over box b at step res (both faces included): the samples of the box tests
+// (OccupancyQuery::boxFree, SeenFloor::allowsBox).
+struct BoxLattice {
+  BoxLattice(const Aabb& b, double res) : box(b), step(res) {
+    for (int k = 0; k < 3; ++k) n[k] = static_cast<int>(std::ceil((b.max[k] - b.min[k]) / res - 1e-9));
+  }
+  // The i-th sample (0 .. n[k]) on axis k.
+  [[nodiscard]] double at(int k, int i) const { return std::min(box.min[k] + i * step, box.max[k]); }
+  Aabb box;
+  double step;
+  int n[3] = {0, 0, 0};
+};
+
 // True when every component is finite (no NaN / inf).
 template <class Derived>
 bool allFinite(const Eigen::MatrixBase<Derived>& m) { return m.allFinite(); }

@@ -26,6 +26,19 @@ class OccupancyQuery {
   [[nodiscard]] virtual bool lineFree(const Vec3& a_w, const Vec3& b_w, bool inflated) const = 0;
   // Window bounds in metres (world frame).
   [[nodiscard]] virtual Aabb windowBounds() const = 0;
+  // True when no cell touching box b (both faces included) is inflated: the planner's
+  // corridor and guide-path test. This default samples isInflated on a lattice at
+  // resolution() (both faces included); a map that stores its columns contiguously answers
+  // it a column at a time (map::GridReplica). A non-finite box is not free.
+  [[nodiscard]] virtual bool boxFree(const Aabb& b) const {
+    if (!b.min.allFinite() || !b.max.allFinite()) return false;
+    const BoxLattice l(b, resolution());
+    for (int i = 0; i <= l.n[0]; ++i)
+      for (int j = 0; j <= l.n[1]; ++j)
+        for (int k = 0; k <= l.n[2]; ++k)
+          if (isInflated(Vec3(l.at(0, i), l.at(1, j), l.at(2, k)))) return false;
+    return true;
+  }
   // The column of cells holding (x_w, y_w), from height cell k_from to k_to inclusive (k:
   // floor(z / resolution()); either direction): the first raw occupied cell met, or nullopt.
   // The seen floor's sweep asks this per ray step; a map that stores its columns contiguously
@@ -74,6 +87,15 @@ class FlightEnvelopeQuery final : public OccupancyQuery {
     return base_->lineFree(a_w, b_w, inflated);
   }
   [[nodiscard]] Aabb windowBounds() const override { return base_->windowBounds(); }
+  // The band is convex in z: it holds for the box when it holds at its bottom and top. The
+  // floor holds on the lattice the default samples (SeenFloor::allowsBox). Then the base
+  // map's box test.
+  [[nodiscard]] bool boxFree(const Aabb& b) const override {
+    if (!b.min.allFinite() || !b.max.allFinite()) return false;
+    if (!inBand(b.min) || !inBand(b.max)) return false;
+    if (floor_ != nullptr && !floor_->allowsBox(b, resolution())) return false;
+    return base_->boxFree(b);
+  }
   [[nodiscard]] std::optional<int> firstOccupiedInColumn(double x_w, double y_w, int k_from, int k_to) const override {
     return base_->firstOccupiedInColumn(x_w, y_w, k_from, k_to);
   }

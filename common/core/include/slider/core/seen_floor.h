@@ -107,6 +107,10 @@ class SeenFloor {
   // column the body's horizontal disc (radius clearance_m) touches: beside a wall the body
   // reaches into the wall's column, which no beam crossed below the roof.
   [[nodiscard]] bool allows(const Vec3& p_w) const;
+  // allows(p) for every p of the lattice over b at step (BoxLattice, both faces included),
+  // without a disc per point: the columns of the union of the points' discs are found per
+  // axis (the lattice is a product, so the nearest point to a column is), each looked up once.
+  [[nodiscard]] bool allowsBox(const Aabb& b, double step) const;
   [[nodiscard]] const SeenFloorConfig& config() const { return cfg_; }
   [[nodiscard]] std::size_t tiles() const { return tiles_.size(); }
   [[nodiscard]] std::size_t bytes() const;
@@ -119,6 +123,8 @@ class SeenFloor {
   };
   using Tile = std::array<Span, kTile * kTile>;
   [[nodiscard]] Span spanAt(double x, double y) const;
+  // The intersection of the spans of every column the body disc at (x, y) touches.
+  [[nodiscard]] Span discSpan(double x, double y) const;
   // Merges a pose's span into a column: the union when they overlap, else the pose's (it
   // holds the pose's height; a single interval cannot keep both).
   static void merge(Span& s, float lo, float hi);
@@ -167,6 +173,8 @@ class SeenFloor {
   mutable DiscKey last_disc_;
   mutable Span last_disc_span_;
   mutable bool last_disc_valid_ = false;
+  // Scratch of allowsBox: per column of an axis, the least squared distance to a lattice point.
+  mutable std::vector<double> box_dx2_, box_dy2_;
   void invalidateCaches();
 };
 

@@ -137,6 +137,9 @@ class OccupancyGrid {
   // occupied one met, or nullopt (cells outside the window are unknown = free). A column's
   // slots are contiguous in memory (z fastest), so this scans 64 cells per word.
   [[nodiscard]] std::optional<int> firstOccupiedInColumn(int gx, int gy, int k_from, int k_to) const;
+  // True when a cell of box b (global indices, inclusive; the part outside the window is
+  // unknown = free) is inflated. Scans each column's z run as contiguous counts.
+  [[nodiscard]] bool anyInflatedIn(const IndexBox& b) const;
 
   [[nodiscard]] GridMemory memoryBytes() const;
 
