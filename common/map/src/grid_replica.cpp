@@ -1,5 +1,6 @@
 #include "slider/map/grid_replica.h"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -166,8 +167,23 @@ bool GridReplica::boxFree(const Aabb& b) const {
   requireInflation("boxFree");
   if (!b.min.allFinite() || !b.max.allFinite()) return false;
   if (!grid_) return true;
+  // The cells of the interface's lattice, per axis as runs of consecutive indices (almost
+  // always one run: the samples are a cell apart), then every (x, y, z) run box.
+  const core::BoxLattice l(b, resolution());
   const SlidingIndex& idx = grid_->index();
-  return !grid_->anyInflatedIn(IndexBox{idx.toGlobal(b.min), idx.toGlobal(b.max)});
+  std::array<std::vector<std::pair<int, int>>, 3> runs;
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i <= l.n[k]; ++i) {
+      const int c = idx.axisIndex(l.at(k, i));
+      auto& r = runs[static_cast<std::size_t>(k)];
+      if (!r.empty() && (c == r.back().second || c == r.back().second + 1)) r.back().second = c;
+      else if (r.empty() || c > r.back().second) r.emplace_back(c, c);
+    }
+  for (const auto& [x0, x1] : runs[0])
+    for (const auto& [y0, y1] : runs[1])
+      for (const auto& [z0, z1] : runs[2])
+        if (grid_->anyInflatedIn(IndexBox{Vec3i(x0, y0, z0), Vec3i(x1, y1, z1)})) return false;
+  return true;
 }
 Aabb GridReplica::windowBounds() const { return grid_ ? grid_->index().bounds() : Aabb{}; }
 std::optional<RayHit> GridReplica::raycast(const Vec3& origin_w, const Vec3& dir_w, double max_range_m,

@@ -228,8 +228,9 @@ TEST(GridReplica, ColumnQueryAgreesWithTheCellByCellDefault) {
 }
 
 TEST(GridReplica, BoxQueryAgreesWithTheLatticeDefault) {
-  // The override scans each column's z run of inflation counts (wrapping in the ring buffer);
-  // the interface's default asks isInflated on a lattice at the resolution. Narrow (8-bit)
+  // The override scans each column's z run of inflation counts (wrapping in the ring buffer)
+  // over the cells of the lattice the interface's default asks isInflated at, exactly (also
+  // boxes on cell faces, where a sample's cell is decided by rounding). Narrow (8-bit)
   // and wide (16-bit, kernel > 255 cells) counts, a window whose slots wrap on every axis.
   for (const double radius : {0.2, 0.5}) {
     GridReplica r;
@@ -249,6 +250,12 @@ TEST(GridReplica, BoxQueryAgreesWithTheLatticeDefault) {
       b.min = Vec3(px(rng), py(rng), pz(rng));
       b.max = b.min + Vec3(ext(rng), ext(rng), ext(rng));
       if (n % 3 == 0) b.max.z() = b.min.z();  // a slab, as the corridor grows
+      if (n % 3 == 1) {  // on cell faces, a hair over whole cells: the lattice's own cells exactly
+        for (int a = 0; a < 3; ++a) {
+          b.min[a] = 0.1 * std::round(b.min[a] / 0.1);
+          b.max[a] = b.min[a] + 0.1 * std::round((b.max[a] - b.min[a]) / 0.1) + (n % 2 ? 1e-10 : 0.0);
+        }
+      }
       const bool want = q.core::OccupancyQuery::boxFree(b);
       ASSERT_EQ(q.boxFree(b), want) << radius << " " << b.min.transpose() << " / " << b.max.transpose();
       (want ? free : blocked)++;

@@ -76,7 +76,7 @@ class GridReplica final : public core::OccupancyQuery {
   [[nodiscard]] bool isInflated(const Vec3& p_w) const override;
   [[nodiscard]] bool lineFree(const Vec3& a_w, const Vec3& b_w, bool inflated) const override;
   [[nodiscard]] Aabb windowBounds() const override;
-  // Every cell from the one holding b.min to the one holding b.max, a column's z run at a time.
+  // The cells of the interface's lattice (BoxLattice at the resolution), a column's z run at a time.
   [[nodiscard]] bool boxFree(const Aabb& b) const override;
   [[nodiscard]] std::optional<int> firstOccupiedInColumn(double x_w, double y_w, int k_from, int k_to) const override;
 

@@ -85,6 +85,8 @@ class SlidingIndex {
   // floor(p / res) per axis. Non-finite or huge coordinates map to an index far outside
   // any window (never UB).
   [[nodiscard]] Vec3i toGlobal(const Vec3& p_w) const;
+  // One axis of toGlobal: floor(v / resolution), clamped far outside any window (NaN too).
+  [[nodiscard]] int axisIndex(double v) const;
   [[nodiscard]] Vec3 cellCenter(const Vec3i& idx_g) const {
     return (idx_g.cast<double>().array() + 0.5).matrix() * res_;
   }
