@@ -20,6 +20,7 @@ ground_station:
     match_tolerance_m: 0.5    # m: perceived target vs truth position
     expected_targets: 0       # 0 = as many as sim/truth reports
     auto_start: true          # start the mission when the clock starts
+    abort_on_lost: []         # components whose loss (see health) aborts the mission (exit 3)
   health:
     lost_timeout_s: 2.0       # s: stats silent this long -> component flagged lost
     expected_components: []   # flagged lost if never seen

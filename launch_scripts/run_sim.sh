@@ -13,7 +13,7 @@
 # $SLIDER_BIN_DIR/slider_record.
 #
 # Output: runs/<run-id>/ (report.json, report.md, plots, logs/). Exit code: the ground
-# station's (0 = mission completed and report written).
+# station's (0 = mission completed and report written; 3 = aborted: a component was lost).
 set -uo pipefail
 source "$(dirname "$0")/lib.sh"
 
@@ -89,7 +89,12 @@ echo "run_sim: world=$world seed=$seed mode=$mode variant=$variant domain=$domai
 } >"$run_dir/run.yaml"
 
 commit=$(git -C "$SLIDER_ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)
+# Every component of the stack is expected; one that never reports or falls silent (health's
+# lost_timeout_s) aborts the mission (ground station exit 3): a search with a component gone,
+# e.g. a planner that refused its config, measures nothing.
+required=$(IFS=,; echo "${onboard[*]},sim")
 launch ground_station --set "ground_station.run_dir=$run_dir" --set "ground_station.run_label=$variant" \
+  --set "ground_station.health.expected_components=[$required]" --set "ground_station.mission.abort_on_lost=[$required]" \
   --set "ground_station.git_commit=$commit" \
   --set "ground_station.mission.time_limit_s=$time_limit" --set "ground_station.scene=$world"
 # frontier and planner keep their state in the run's state/ folder (state_sets): a supervisor

@@ -8,6 +8,7 @@
 // they arrive; a 10 Hz timer runs end-of-mission detection and health; the status line is
 // printed every status_period_s. At the end of the mission (detected here, or END / ABORT
 // from anyone) the report is written, END is published and the process exits 0.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -85,6 +86,11 @@ class GroundStationNode {
     m.get("expected_targets", mission_cfg_.expected_targets, {0u, 100000u}, "");
     m.get("auto_start", mission_cfg_.auto_start);
     mission_cfg_.validate();
+    // Components whose loss (health: no diag/stats for lost_timeout_s, or never seen that
+    // long when expected) aborts the mission: a search whose planner is gone is no measurement.
+    m.get("abort_on_lost", abort_on_lost_);
+    for (const auto& n : abort_on_lost_)
+      if (n.empty()) throw std::invalid_argument("ground_station.mission.abort_on_lost: empty component name");
 
     auto h = c.section("health");
     h.get("lost_timeout_s", health_cfg_.lost_timeout_s, {0.05, 600.0}, "s");
@@ -235,7 +241,12 @@ class GroundStationNode {
     if (!mission_wall_start_ && mission_->status(now).state != core::MissionState::kWaiting)
       mission_wall_start_ = std::chrono::steady_clock::now();
     if (!cmds.empty()) publishStatus(now);
-    for (const auto& e : health_->update(wallNs())) logEvent(e);
+    for (const auto& e : health_->update(wallNs())) {
+      logEvent(e);
+      if (e.kind == HealthEventKind::kLost && !mission_->ended() &&
+          std::find(abort_on_lost_.begin(), abort_on_lost_.end(), e.component) != abort_on_lost_.end())
+        abortOnLost(e, now);
+    }
     if (status_period_s_ > 0.0 && core::toSec(now - last_status_line_ns_) >= status_period_s_) {
       last_status_line_ns_ = now;
       publishStatus(now);
@@ -250,7 +261,24 @@ class GroundStationNode {
     }
     if (mission_->ended()) finish("mission ended");   // report first, then END to everyone
     send(cmds);
-    if (mission_->ended()) ctx_.requestStop(0);
+    if (mission_->ended()) ctx_.requestStop(aborted_on_lost_ ? kExitComponentLost : 0);
+  }
+
+  // Aborts the mission for a lost component (mission.abort_on_lost): the report says which
+  // and why, ABORT goes to everyone, and the process exits kExitComponentLost.
+  void abortOnLost(const HealthEvent& e, core::TimeNs now) {
+    core::MissionCommand c;
+    c.stamp_ns = now;
+    c.command = core::MissionCommandKind::kAbort;
+    c.issuer = "health";
+    c.reason = e.component + " lost (" + e.detail + ")";
+    const CommandResult r = mission_->handleCommand(c, now);
+    if (!r.accepted) return;
+    aborted_on_lost_ = true;
+    std::cerr << "\n[mission] aborted: " << c.reason << std::endl;
+    publishStatus(now);
+    finish("component lost");
+    send(r.to_send);
   }
 
   // Writes the report once.
@@ -289,7 +317,10 @@ class GroundStationNode {
     }
   }
 
+  static constexpr int kExitComponentLost = 3;
   node::Context& ctx_;
+  std::vector<std::string> abort_on_lost_;
+  bool aborted_on_lost_ = false;
   std::chrono::steady_clock::time_point started_wall_ = std::chrono::steady_clock::now();
   std::optional<std::chrono::steady_clock::time_point> mission_wall_start_;   // first tick past kWaiting
   std::string run_dir_ = "runs/manual";

@@ -150,5 +150,56 @@ TEST(GroundStationNode, OneShotCommandReachesTheBus) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(GroundStationNode, AbortsTheMissionWhenARequiredComponentIsLost) {
+  // mission.abort_on_lost: the planner is expected but never reports (e.g. it refused its
+  // config): the mission is aborted, ABORT names it, the report says so and the process exits 3.
+  const std::uint32_t domain = randomDomain();
+  Bus bus(domain);
+  auto& stats_w = bus.writer<topics::DiagStats>();
+  auto& cmds = bus.collect<topics::MissionCommands>();
+  const std::string dir = tempDir("gs_node_lost");
+  const std::string run_dir = dir + "/runs/lost-test";
+  Process p = Process::spawn({"slider_ground_station", "--domain", std::to_string(domain),
+                              "--set", "ground_station.run_dir=" + run_dir,
+                              "--set", "ground_station.mission.auto_start=true",
+                              "--set", "ground_station.mission.abort_on_lost=[planner]",
+                              "--set", "ground_station.health.lost_timeout_s=1",
+                              "--set", "ground_station.health.expected_components=[frontier,planner]",
+                              "--set", "ground_station.metrics.series_sample_s=0.5",
+                              "--set", "ground_station.report.plots=false"},
+                             ddsEnv(domain), dir + "/gs.log");
+  auto abort = [&]() -> const core::MissionCommand* {
+    for (const auto& c : cmds)
+      if (c.command == core::MissionCommandKind::kAbort && c.issuer == "ground_station") return &c;
+    return nullptr;
+  };
+  ASSERT_TRUE(bus.spinUntil(
+      [&] {
+        stats_w.write(stats("frontier", 8, 1));  // present all along: not the one lost
+        return abort() != nullptr;
+      },
+      15s))
+      << readFile(dir + "/gs.log");
+  EXPECT_NE(abort()->reason.find("planner lost (expected component never reported)"), std::string::npos) << abort()->reason;
+  EXPECT_EQ(abort()->reason.find("frontier"), std::string::npos) << abort()->reason;
+  EXPECT_EQ(p.wait(10s), 3) << readFile(dir + "/gs.log");
+  const auto j = nlohmann::json::parse(readFile(run_dir + "/report.json"));
+  EXPECT_EQ(j["mission"]["state"], "aborted");
+  EXPECT_NE(j["mission"]["end_reason"].get<std::string>().find("planner lost"), std::string::npos) << j["mission"].dump();
+  std::filesystem::remove_all(dir);
+}
+
+TEST(GroundStationNode, AnEmptyNameInAbortOnLostIsRejected) {
+  const std::uint32_t domain = randomDomain();
+  const std::string dir = tempDir("gs_node_badlost");
+  Process p = Process::spawn({"slider_ground_station", "--domain", std::to_string(domain), "--set",
+                              "ground_station.mission.abort_on_lost=[planner, '']"},
+                             ddsEnv(domain), dir + "/gs.log");
+  EXPECT_EQ(p.wait(10s), 2) << readFile(dir + "/gs.log");
+  EXPECT_NE(readFile(dir + "/gs.log").find("ground_station.mission.abort_on_lost: empty component name"), std::string::npos)
+      << readFile(dir + "/gs.log");
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace slider::test
