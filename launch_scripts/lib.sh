@@ -52,6 +52,10 @@ supervise() {
       wait "$child"; rc=$?
       [ "$rc" -eq 0 ] && exit 0
       [ -f "$logdir/.stopping" ] && exit 0
+      if [ "$rc" -eq 3 ]; then  # a deliberate end with a failure (the ground station aborted the mission)
+        echo "[supervisor] $name ended with exit 3: not restarting" >>"$logdir/$name.log"
+        exit 3
+      fi
       restarts=$((restarts + 1))
       echo "$(date +%s) $name $rc" >>"$logdir/restarts.log"
       echo "[supervisor] $name exited with $rc: restart #$restarts" >>"$logdir/$name.log"

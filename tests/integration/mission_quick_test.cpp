@@ -19,10 +19,11 @@ using namespace std::chrono_literals;
 struct MissionRun {
   int rc = -1;
   std::string log;
+  std::string restarts;  // the supervisor's restarts.log ("<unix time> <component> <exit code>")
   nlohmann::json report;
 };
 
-MissionRun runMission(const std::vector<std::string>& extra, std::chrono::seconds wall_limit) {
+MissionRun runMission(const std::vector<std::string>& extra, std::chrono::seconds wall_limit, int expect_rc = 0) {
   const std::string out = tempDir("slider_mission");
   auto env = ddsEnv(randomDomain());
   env["SLIDER_BIN_DIR"] = binDir();
@@ -33,11 +34,12 @@ MissionRun runMission(const std::vector<std::string>& extra, std::chrono::second
   MissionRun m;
   m.rc = run.wait(wall_limit);
   m.log = readFile(out + "/run_sim.log");
+  if (std::filesystem::exists(out + "/quick/logs/restarts.log")) m.restarts = readFile(out + "/quick/logs/restarts.log");
   {
     std::ifstream in(out + "/quick/report.json");
     if (in) m.report = nlohmann::json::parse(in, nullptr, false);
   }
-  if (m.rc == 0) {
+  if (m.rc == expect_rc) {
     std::error_code ec;
     std::filesystem::remove_all(out, ec);  // the report is read; a failed run's folder stays for a look
   } else {
@@ -106,6 +108,24 @@ TEST(MissionQuick, ForestLockstepFindsEveryTarget) {
   EXPECT_EQ(m.report["table2"]["targets_found_geometric"], m.report["table2"]["targets_total"]);
   EXPECT_EQ(m.report["mission"]["end_reason"].get<std::string>().find("time limit"), std::string::npos);
   EXPECT_GT(m.report["table4"]["frontier_detect_count"].get<int>(), 1000);
+}
+
+// A component that refuses its config (exit 2, not restarted) leaves the stack without it:
+// the ground station flags it lost (expected, never reported) and aborts the mission
+// (mission.abort_on_lost, set by run_sim.sh for every component it starts) instead of letting
+// the mission run to its time limit with the robot at rest; run_sim.sh exits 3 and the
+// supervisor does not restart the ground station.
+TEST(MissionQuick, AMissingPlannerAbortsTheMission) {
+  const MissionRun m = runMission({"--seed", "1", "--time-limit", "600", "--set", "planner.no_such_key=1"},
+                                  std::chrono::seconds(300), 3);
+  EXPECT_EQ(m.rc, 3) << m.log;
+  ASSERT_TRUE(m.report.is_object()) << "no or corrupt report.json\n" << m.log;
+  EXPECT_EQ(m.report["mission"]["state"], "aborted") << m.report["mission"].dump();
+  EXPECT_NE(m.report["mission"]["end_reason"].get<std::string>().find("planner lost"), std::string::npos)
+      << m.report["mission"].dump();
+  EXPECT_LT(m.report["mission"]["ended_s"].get<double>(), 300.0) << m.report["mission"].dump();
+  EXPECT_NE(m.restarts.find(" planner 2"), std::string::npos) << m.restarts;
+  EXPECT_EQ(m.restarts.find("ground_station"), std::string::npos) << m.restarts;
 }
 
 }  // namespace
