@@ -96,6 +96,36 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
     return static_cast<std::size_t>((column(y) - y0) * nx + (column(x) - x0));
   };
   const auto k_top = static_cast<std::int64_t>(std::floor(q.z() / res));  // the cell holding the sensor height
+  // Each map column is asked once per pose (rays overlap near the sensor: 720 rays meet a cell
+  // ring of 2 pi h / res cells): its highest occupied cell from k_top down to k_min and its
+  // lowest from k_top + 1 up to k_max, bounds of every ray's ranges (the lowest beam never
+  // descends below -slope_, the highest never rises above slope_up_; a cell of slack).
+  const double margin_bound = cfg_.floor_behind_occluders ? cfg_.occluder_margin_m : 0.0;
+  const auto k_min = static_cast<int>(std::floor((q.z() - r * slope_ - margin_bound) / res)) - 1;
+  const auto k_max = static_cast<int>(std::floor((q.z() + (r + 0.71 * res) * slope_up_) / res)) + 1;
+  const auto gx0 = static_cast<std::int64_t>(std::floor((q.x() - r) / res)) - 1;
+  const auto gy0 = static_cast<std::int64_t>(std::floor((q.y() - r) / res)) - 1;
+  const auto gn = static_cast<std::int64_t>(std::ceil(2.0 * r / res)) + 3;
+  if (column_memo_.size() != static_cast<std::size_t>(gn * gn)) {
+    column_memo_.assign(static_cast<std::size_t>(gn * gn), ColumnMemo{});
+    memo_generation_ = 0;
+  }
+  if (++memo_generation_ == 0) {  // wrapped: forget every slot
+    for (auto& m : column_memo_) m.generation = 0;
+    memo_generation_ = 1;
+  }
+  auto columnAt = [&](double x, double y) -> const ColumnMemo& {
+    const auto gx = static_cast<std::int64_t>(std::floor(x / res)) - gx0, gy = static_cast<std::int64_t>(std::floor(y / res)) - gy0;
+    ColumnMemo& m = column_memo_[static_cast<std::size_t>(std::clamp<std::int64_t>(gy, 0, gn - 1) * gn + std::clamp<std::int64_t>(gx, 0, gn - 1))];
+    if (m.generation != memo_generation_) {
+      m.generation = memo_generation_;
+      const auto below = occ.firstOccupiedInColumn(x, y, static_cast<int>(k_top), k_min);
+      const auto above = occ.firstOccupiedInColumn(x, y, static_cast<int>(k_top) + 1, k_max);
+      m.below = below ? *below : std::numeric_limits<int>::min();
+      m.above = above ? *above : std::numeric_limits<int>::max();
+    }
+    return m;
+  };
   const double reach = 0.71 * res;  // a cell's faces extend this far beyond the step point
   const double margin = cfg_.occluder_margin_m;
   // The tan of the beam that clears height dz (relative to the sensor) over a whole cell whose
@@ -132,11 +162,13 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
       const auto k_deep = cfg_.floor_behind_occluders
                               ? static_cast<std::int64_t>(std::floor((q.z() + h * t_low - (r - h) * slope_ - margin) / res))
                               : k_low;
-      if (const auto k = occ.firstOccupiedInColumn(x, y, static_cast<int>(k_top), static_cast<int>(std::min(k_deep, k_top)))) {
-        if (*k == k_top) ended = true;
+      const ColumnMemo& col = columnAt(x, y);
+      if (col.below >= std::min(k_deep, k_top)) {  // the highest occupied cell in [min(k_deep, k_top), k_top]
+        const std::int64_t k = col.below;
+        if (k == k_top) ended = true;
         else {
-          if (*k >= k_low) t_low = std::max(t_low, clearing(static_cast<double>(*k + 2) * res - q.z(), h, true));
-          if (cfg_.floor_behind_occluders) behind = std::max(behind, static_cast<double>(*k + 1) * res + margin);
+          if (k >= k_low) t_low = std::max(t_low, clearing(static_cast<double>(k + 2) * res - q.z(), h, true));
+          if (cfg_.floor_behind_occluders) behind = std::max(behind, static_cast<double>(k + 1) * res + margin);
         }
       }
       // The lowest occupied cell between the sensor height and the highest beam lowers the
@@ -144,9 +176,8 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
       // roof (campus seed 1, 53.9 s: poses under a crown claimed its unseen side up to 15 m).
       if (!ended && t_high > 0.0) {
         const auto k_high = static_cast<std::int64_t>(std::floor((q.z() + (h + reach) * t_high) / res));
-        if (k_high > k_top)
-          if (const auto k = occ.firstOccupiedInColumn(x, y, static_cast<int>(k_top + 1), static_cast<int>(k_high)))
-            t_high = std::min(t_high, clearing(static_cast<double>(*k - 1) * res - q.z(), h, false));
+        if (k_high > k_top && col.above <= k_high)  // the lowest occupied cell in [k_top + 1, k_high]
+          t_high = std::min(t_high, clearing(static_cast<double>(col.above - 1) * res - q.z(), h, false));
       }
       if (ended || t_high < t_low) {  // no beam passes on
         ended = true;
@@ -331,8 +362,12 @@ SeenFloor::Span SeenFloor::spanAt(double x, double y) const {
 }
 
 std::size_t SeenFloor::bytes() const {
-  // Tile payload + key + hash node overhead (two pointers) + bucket array.
-  return tiles_.size() * (sizeof(Tile) + sizeof(std::int64_t) + 2 * sizeof(void*)) + tiles_.bucket_count() * sizeof(void*);
+  // Tile payload + key + hash node overhead (two pointers) + bucket array, and the sweep's
+  // scratch (the pose square's claims and the map column answers).
+  return tiles_.size() * (sizeof(Tile) + sizeof(std::int64_t) + 2 * sizeof(void*)) + tiles_.bucket_count() * sizeof(void*) +
+         claim_.capacity() * sizeof(float) + claim_top_.capacity() * sizeof(float) + shadow_.capacity() +
+         column_memo_.capacity() * sizeof(ColumnMemo) + box_dx2_.capacity() * sizeof(double) +
+         box_dy2_.capacity() * sizeof(double);
 }
 
 }  // namespace slider::core

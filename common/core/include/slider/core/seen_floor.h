@@ -157,6 +157,15 @@ class SeenFloor {
   std::vector<float> claim_;      // the span's floor
   std::vector<float> claim_top_;  // the span's top (where the map lowers the highest beam)
   std::vector<std::uint8_t> shadow_;
+  // Per map column of the pose's square (index floor(x / resolution)), this pose's answers:
+  // the highest occupied cell at or below the sensor's and the lowest above it (INT_MIN /
+  // INT_MAX: none); valid when generation matches (no clearing per pose).
+  struct ColumnMemo {
+    int below = 0, above = 0;
+    std::uint32_t generation = 0;
+  };
+  std::vector<ColumnMemo> column_memo_;
+  std::uint32_t memo_generation_ = 0;
   std::unordered_map<std::int64_t, Tile> tiles_;
   std::deque<std::pair<TimeNs, Vec3>> pending_;  // poses of addPose waiting for sweep_delay_s
   // Last tile looked up (queries come in runs along a trajectory).
