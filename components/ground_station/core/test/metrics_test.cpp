@@ -118,7 +118,9 @@ TEST(Metrics, ProcessCpuFromTheCounterWithRestartsAddedUp) {
   EXPECT_EQ(m.counters[1].value, 2u);
   // A component that never sends the counter has no CPU figure (NaN, "-" in the report).
   MetricsAccumulator none{MetricsConfig{}};
-  none.onStats(core::ComponentStats{.component = "viewpoint"});
+  core::ComponentStats viewpoint;
+  viewpoint.component = "viewpoint";
+  none.onStats(viewpoint);
   EXPECT_TRUE(std::isnan(none.snapshot(0).processes.at(0).cpu_s));
 }
 
