@@ -7,7 +7,8 @@
 // Adapter only: every figure comes from ground_station_core. Inputs are fed into the core as
 // they arrive; a 10 Hz timer runs end-of-mission detection and health; the status line is
 // printed every status_period_s. At the end of the mission (detected here, or END / ABORT
-// from anyone) the report is written, END is published and the process exits 0.
+// from anyone) the report is written, END is published and the process exits 0; when a
+// component of mission.abort_on_lost is flagged lost, ABORT is published and it exits 3.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
