@@ -100,9 +100,10 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
   // ring of 2 pi h / res cells): its highest occupied cell from k_top down to k_min and its
   // lowest from k_top + 1 up to k_max, bounds of every ray's ranges (the lowest beam never
   // descends below -slope_, the highest never rises above slope_up_; a cell of slack).
-  const double margin_bound = cfg_.floor_behind_occluders ? cfg_.occluder_margin_m : 0.0;
-  const auto k_min = static_cast<int>(std::floor((q.z() - r * slope_ - margin_bound) / res)) - 1;
-  const auto k_max = static_cast<int>(std::floor((q.z() + (r + 0.71 * res) * slope_up_) / res)) + 1;
+  const double reach = 0.71 * res;  // a cell's faces extend this far beyond the step point
+  const double margin = cfg_.occluder_margin_m;
+  const auto k_min = static_cast<int>(std::floor((q.z() - r * slope_ - margin) / res)) - 1;
+  const auto k_max = static_cast<int>(std::floor((q.z() + (r + reach) * slope_up_) / res)) + 1;
   const auto gx0 = static_cast<std::int64_t>(std::floor((q.x() - r) / res)) - 1;
   const auto gy0 = static_cast<std::int64_t>(std::floor((q.y() - r) / res)) - 1;
   const auto gn = static_cast<std::int64_t>(std::ceil(2.0 * r / res)) + 3;
@@ -126,8 +127,6 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
     }
     return m;
   };
-  const double reach = 0.71 * res;  // a cell's faces extend this far beyond the step point
-  const double margin = cfg_.occluder_margin_m;
   // The tan of the beam that clears height dz (relative to the sensor) over a whole cell whose
   // centre is h away: its nearest edge when the beam must rise, its farthest when it may fall.
   // over: the beam passes above dz (a floor), else below it (a ceiling).

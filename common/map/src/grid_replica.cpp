@@ -1,6 +1,6 @@
 #include "slider/map/grid_replica.h"
 
-#include <array>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -168,22 +168,27 @@ bool GridReplica::boxFree(const Aabb& b) const {
   if (!b.min.allFinite() || !b.max.allFinite()) return false;
   if (!grid_) return true;
   // The cells of the interface's lattice, per axis as runs of consecutive indices (almost
-  // always one run: the samples are a cell apart), then every (x, y, z) run box.
+  // always one run: the samples are a cell apart), then every (x, y, z) run box; no storage
+  // (a hot path: the corridor's and the guide path's test).
   const core::BoxLattice l(b, resolution());
   const SlidingIndex& idx = grid_->index();
-  std::array<std::vector<std::pair<int, int>>, 3> runs;
-  for (int k = 0; k < 3; ++k)
-    for (int i = 0; i <= l.n[k]; ++i) {
+  auto forEachRun = [&](int k, auto&& fn) {  // fn(first, last) -> false stops
+    int c0 = idx.axisIndex(l.at(k, 0)), c1 = c0;
+    for (int i = 1; i <= l.n[k]; ++i) {
       const int c = idx.axisIndex(l.at(k, i));
-      auto& r = runs[static_cast<std::size_t>(k)];
-      if (!r.empty() && (c == r.back().second || c == r.back().second + 1)) r.back().second = c;
-      else if (r.empty() || c > r.back().second) r.emplace_back(c, c);
+      if (c <= c1 + 1) { c1 = std::max(c1, c); continue; }
+      if (!fn(c0, c1)) return false;
+      c0 = c1 = c;
     }
-  for (const auto& [x0, x1] : runs[0])
-    for (const auto& [y0, y1] : runs[1])
-      for (const auto& [z0, z1] : runs[2])
-        if (grid_->anyInflatedIn(IndexBox{Vec3i(x0, y0, z0), Vec3i(x1, y1, z1)})) return false;
-  return true;
+    return fn(c0, c1);
+  };
+  return forEachRun(0, [&](int x0, int x1) {
+    return forEachRun(1, [&](int y0, int y1) {
+      return forEachRun(2, [&](int z0, int z1) {
+        return !grid_->anyInflatedIn(IndexBox{Vec3i(x0, y0, z0), Vec3i(x1, y1, z1)});
+      });
+    });
+  });
 }
 Aabb GridReplica::windowBounds() const { return grid_ ? grid_->index().bounds() : Aabb{}; }
 std::optional<RayHit> GridReplica::raycast(const Vec3& origin_w, const Vec3& dir_w, double max_range_m,
