@@ -25,10 +25,12 @@ struct MissionRun {
 
 MissionRun runMission(const std::vector<std::string>& extra, std::chrono::seconds wall_limit, int expect_rc = 0) {
   const std::string out = tempDir("slider_mission");
-  auto env = ddsEnv(randomDomain());
+  // No --domain: run_sim.sh claims a free one in 100..199 (the tests' own are outside it).
+  auto env = ddsEnv(0);
+  env.erase("SLIDER_DOMAIN");
   env["SLIDER_BIN_DIR"] = binDir();
   std::vector<std::string> argv{sourceDir() + "/launch_scripts/run_sim.sh", "--world", "forest", "--mode", "lockstep",
-                                "--out", out, "--run-id", "quick", "--domain", env["SLIDER_DOMAIN"], "--no-camera"};
+                                "--out", out, "--run-id", "quick", "--no-camera"};
   argv.insert(argv.end(), extra.begin(), extra.end());
   Process run = Process::spawn(argv, env, out + "/run_sim.log");
   MissionRun m;

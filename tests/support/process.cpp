@@ -2,10 +2,12 @@
 
 #include <signal.h>
 #include <sys/types.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +16,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 namespace slider::test {
 
@@ -101,13 +104,46 @@ std::string sourceDir() {
 }
 
 std::uint32_t randomDomain() {
-  // Domain ids 1..230 (Cyclone's range is 0..232); seeded from the device, the pid and the
-  // time so that test processes running in parallel rarely meet.
+  // Domain ids 1..99 and 200..230 (Cyclone's range is 0..232; launch_scripts/lib.sh's
+  // claim_domain gives run_sim.sh stacks 100..199), claimed as claim_domain does: a lock
+  // directory ${TMPDIR:-/tmp}/slider-domains/<id> holding the owner's pid, a claim whose owner
+  // is gone taken over. Test processes running in parallel (ctest -j) then never share one; a
+  // process keeps its claims until it exits (removed then; forked children exit with _exit).
+  // Random start, seeded from the device, the pid and the time.
   std::random_device rd;
   std::seed_seq seq{rd(), static_cast<unsigned>(getpid()),
                     static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count())};
   std::mt19937 rng(seq);
-  return 1 + rng() % 230;
+  std::vector<std::uint32_t> ids;
+  for (std::uint32_t d = 1; d <= 230; ++d)
+    if (d < 100 || d > 199) ids.push_back(d);
+  const char* tmp = std::getenv("TMPDIR");
+  const std::filesystem::path base = std::filesystem::path(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") / "slider-domains";
+  std::error_code ec;
+  std::filesystem::create_directories(base, ec);
+  const std::size_t start = rng() % ids.size();
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const std::uint32_t d = ids[(start + i) % ids.size()];
+    const std::filesystem::path dir = base / std::to_string(d);
+    bool mine = ::mkdir(dir.c_str(), 0755) == 0;
+    if (!mine) {  // held: take it over when its owner is gone
+      pid_t owner = 0;
+      std::ifstream(dir / "pid") >> owner;
+      if (owner > 0 && (::kill(owner, 0) == 0 || errno != ESRCH)) continue;
+      std::filesystem::remove_all(dir, ec);
+      mine = ::mkdir(dir.c_str(), 0755) == 0;
+    }
+    if (!mine) continue;
+    std::ofstream(dir / "pid") << getpid() << "\n";
+    static std::vector<std::filesystem::path> claimed;  // released at exit (a crash leaves a stale claim)
+    if (claimed.empty()) std::atexit([] {
+      std::error_code e;
+      for (const auto& c : claimed) std::filesystem::remove_all(c, e);
+    });
+    claimed.push_back(dir);
+    return d;
+  }
+  throw std::runtime_error("randomDomain: no free DDS domain in 1..99, 200..230 (see " + base.string() + ")");
 }
 
 std::map<std::string, std::string> ddsEnv(std::uint32_t domain) {

@@ -38,7 +38,7 @@ class Process {
 
 std::string binDir();          // $SLIDER_BIN_DIR (set by CTest)
 std::string sourceDir();       // $SLIDER_SOURCE_DIR
-std::uint32_t randomDomain();  // a domain id in [1, 230] unlikely to collide
+std::uint32_t randomDomain();  // a domain id in [1, 99] or [200, 230] claimed for this process (see process.cpp)
 // Environment for a loopback-only private DDS domain.
 std::map<std::string, std::string> ddsEnv(std::uint32_t domain);
 std::string readFile(const std::string& path);
