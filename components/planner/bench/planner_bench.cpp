@@ -3,11 +3,12 @@
 // Writes <out>/planner_bench.json and prints it.
 //
 //   planner_bench [--out DIR] [--replay DIR [--max-replans N] [--no-seen-floor]]
-//                 [--closed-loop WORLD[,WORLD...] [--seed N] [--goals N] [--config F] [--set K=V ...]]
+//                 [--closed-loop WORLD[,WORLD...] [--seed N] [--goals N]] [--config F] [--set K=V ...]
 //
 // --closed-loop: the local planner flies a seeded goal chain on the world's truth grid, with
 // plans ending at rest at each goal, flying through them, and giving each up 4 m before it
-// (see benchClosedLoop); --config / --set: the planner YAML's limits and local sections.
+// (see benchClosedLoop); --config / --set: the planner YAML's limits and local sections (and
+// with --replay also planner.fly_through).
 //
 // --replay DIR: recorded situations of a simulator flight (slider_record, see
 // scripts/record_flights.sh) instead of the synthetic ones. The viewpoint clusters and the
@@ -25,6 +26,7 @@
 // occluded sweep of every recorded pose 0.1 s apart, 1 s late, the body at once; swept
 // untimed) and, in campus and garage, the scenarios' flight band (0.5 m up); --no-seen-floor
 // plans on the bare grid.
+#include <array>
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -389,7 +391,7 @@ nlohmann::json benchClosedLoop(const std::string& world_name, std::uint64_t seed
   return out;
 }
 
-nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bool seen_floor) {
+nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bool seen_floor, PlannerConfig pcfg) {
   const auto files = bench::FlightFiles::fromDir(dir);
   const viewpoint::DeltaRecording rec = viewpoint::loadRecording(files.clusters);
   bench::MapOdomFeed feed(files.map_odom);
@@ -398,7 +400,6 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
   if (files.world == "campus") vcfg.max_height_m = 25.0;  // config/scenarios/campus.yaml
   viewpoint::ViewpointCore vps(vcfg);
   topology::TopologyCore topo{topology::TopologyConfig{}};
-  PlannerConfig pcfg;
   pcfg.selector.v_max = pcfg.local.v_max;  // as the planner node does
   pcfg.selector.yaw_rate_max = pcfg.local.yaw_rate_max;
   Planner planner(pcfg);
@@ -425,6 +426,9 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
   std::vector<double> floor_cpu, sel_cpu, loc_cpu, sel_wall, loc_wall, vcs, vps_n, graph_nodes, atsp_nodes;
   int replans = 0, with_goal = 0, success = 0, braking = 0, kept = 0, new_goals = 0, exact = 0, colliding = 0, colliding_braking = 0, start_inflated = 0, colliding_start_inflated = 0;
   std::map<std::string, int> failures, failure_details;
+  struct GoalBin { int replans = 0, ending_at_goal = 0; std::vector<double> planned, planned_1s, boxes; };
+  static constexpr std::array<double, 5> kGoalBins{2.0, 4.0, 6.0, 8.0, 12.0};  // m: upper bounds, then beyond
+  std::array<GoalBin, kGoalBins.size() + 1> goal_bins{};
   while (t <= t_end && static_cast<std::size_t>(replans) < max_replans) {
     const auto fed = feed.feedUntil(t, grid);
     full_recheck = full_recheck || fed.keyframe;
@@ -511,6 +515,22 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
         colliding_braking += out.braking ? 1 : 0;
         colliding_start_inflated += inflated_start ? 1 : 0;
       }
+      if (out.selection.has_goal) {
+        // By the goal's distance: how often the plan ends at the goal, and the plan's speed.
+        const double gd = (in.odometry.pose_w.position - out.selection.goal.position_w).norm();
+        const std::size_t b = static_cast<std::size_t>(std::upper_bound(kGoalBins.begin(), kGoalBins.end(), gd) - kGoalBins.begin());
+        GoalBin& gb = goal_bins[b];
+        ++gb.replans;
+        gb.ending_at_goal += !out.guide_path_w.empty() && (out.guide_path_w.back() - out.selection.goal.position_w).norm() < 0.3;
+        if (out.local_success && !out.trajectory.pieces.empty()) {
+          const double d = out.trajectory.duration();
+          double peak = 0.0;
+          for (double tt = 0.0; tt < d; tt += 0.05) peak = std::max(peak, out.trajectory.evaluateLocal(tt).velocity.norm());
+          gb.planned.push_back(peak);
+          gb.planned_1s.push_back(out.trajectory.evaluateLocal(std::min(1.0, d)).velocity.norm());
+          gb.boxes.push_back(out.local.corridor_boxes);
+        }
+      }
       vcs.push_back(out.selection.stats.clusters_used);
       vps_n.push_back(out.selection.stats.viewpoints);
       atsp_nodes.push_back(out.selection.stats.atsp_nodes);
@@ -554,6 +574,16 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
   j["graph_nodes_mean"] = mean(graph_nodes);
   j["map_updates_applied"] = feed.updates();
   j["map_updates_rejected"] = feed.rejected();
+  for (std::size_t b = 0; b < goal_bins.size(); ++b) {
+    const GoalBin& gb = goal_bins[b];
+    const std::string lo = b == 0 ? "0" : std::to_string(static_cast<int>(kGoalBins[b - 1]));
+    const std::string hi = b < kGoalBins.size() ? std::to_string(static_cast<int>(kGoalBins[b])) : "inf";
+    j["plans_by_goal_distance"].push_back({{"goal_distance_m", lo + "-" + hi}, {"replans", gb.replans},
+                                           {"ending_at_goal", gb.ending_at_goal}, {"successful", gb.planned.size()},
+                                           {"planned_peak_speed_mean", mean(gb.planned)},
+                                           {"planned_speed_at_1s_mean", mean(gb.planned_1s)},
+                                           {"corridor_boxes_mean", mean(gb.boxes)}});
+  }
   return j;
 }
 
@@ -561,8 +591,27 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
 
 constexpr const char* kUsage =
     "usage: planner_bench [--out DIR] [--replay DIR [--max-replans N] [--no-seen-floor]]\n"
-    "                     [--closed-loop WORLD[,WORLD...] [--seed N] [--goals N]\n"
-    "                      [--config PLANNER_YAML] [--set planner.local.KEY=VALUE ...]]\n";
+    "                     [--closed-loop WORLD[,WORLD...] [--seed N] [--goals N]]\n"
+    "                     [--config PLANNER_YAML] [--set planner.[local.]KEY=VALUE ...]\n";
+
+// The planner YAML as the node reads it: the file's planner section, then the --set overrides
+// (every override key must be one read here): limits and local into `local`, and with `planner`
+// its fly_through.
+void readConfig(const std::string& file, const std::vector<std::string>& overrides, LocalPlannerConfig& local,
+                PlannerConfig* planner) {
+  auto read = [&](const config::Section& sec) {
+    readLocalConfig(sec, local);
+    if (planner != nullptr) {
+      sec.get("fly_through", planner->fly_through);
+    }
+  };
+  if (!file.empty()) read(config::Config::load(file).section("planner"));
+  if (!overrides.empty()) {
+    auto over = config::Config::fromString("{}", "--set", overrides);
+    read(over.section("planner"));
+    over.checkAllUsed();
+  }
+}
 
 int main(int argc, char** argv) {
   std::string out_dir = "bench_results", replay, closed_loop, config_file;
@@ -604,12 +653,7 @@ int main(int argc, char** argv) {
       // The local planner's configuration as the node reads it: the file's planner.limits and
       // planner.local, then the --set overrides (every override key must be one it reads).
       LocalPlannerConfig lcfg;
-      if (!config_file.empty()) readLocalConfig(config::Config::load(config_file).section("planner"), lcfg);
-      if (!overrides.empty()) {
-        auto over = config::Config::fromString("{}", "--set", overrides);
-        readLocalConfig(over.section("planner"), lcfg);
-        over.checkAllUsed();
-      }
+      readConfig(config_file, overrides, lcfg, nullptr);
       j["benchmark"] = "planner_closed_loop";
       j["config_file"] = config_file;
       j["overrides"] = overrides;
@@ -620,7 +664,11 @@ int main(int argc, char** argv) {
       j["note"] = "Sel. = Planner::selectGoal, local = Planner::planSelected per replan (0.1 s of recorded time), thread CPU ms (wall: the same in wall time)";
       j["paper_sel_s"] = {{"forest", 0.014}, {"garage", 0.010}, {"campus", 0.009}};
       const auto files = bench::FlightFiles::fromDir(replay);
-      j["worlds"][files.world] = benchRecorded(replay, max_replans, seen_floor);
+      PlannerConfig pcfg;
+      readConfig(config_file, overrides, pcfg.local, &pcfg);
+      j["config_file"] = config_file;
+      j["overrides"] = overrides;
+      j["worlds"][files.world] = benchRecorded(replay, max_replans, seen_floor, pcfg);
       j["worlds"][files.world]["seen_floor"] = seen_floor;
     } else {
       j["atsp"] = benchAtsp();
