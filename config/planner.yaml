@@ -21,6 +21,7 @@ planner:
     sweep_delay_s: 1.0          # s, [0, 10]: a pose's beams are swept this late (SeenFloor::addPose) (the body at once), when the map holds what its scan hit (campus seed 1, 89 s: swept at once, the claims went under a roof first seen that instant)
     floor_behind_occluders: true  # behind an occupied cell a beam passed over (down to where the beam can still descend), no claim under its top + occluder_margin_m: a roof is met at the -7 deg beam's grazing incidence and is seldom in the map, its wall is (campus seed 1, 1364 / 1456 s: claims 0.5 m into roofs whose walls the map held; 2 collisions -> 0 in 1500 s). The forest scenario turns it off (no roofs; seeds 1-3 slower with it, docs/results.md session 14)
     occluder_margin_m: 0.2      # m, [0, 5]
+    floor_at_lowest_surface: true  # no claim under the top of the lowest occupied cell the sweep met under the sensor: a ground met at grazing incidence is only here and there in the map, and the beams went on under it where it was not (forest seed 1, 466.9 s: claims at -0.68 m, the robot hit the ground at 4.5 m/s)
     occluded_by_map: true       # the map's occupied cells occlude the sweep (ground, bushes, trunks); false: the bare cone
     azimuth_rays: 720           # [8, 7200]: rays per swept pose (0.5 deg)
     forget_outside_window: false  # true: forget the columns outside the map window. The occluded floor's claims already hold the tops of the obstacles the beams passed, so they are kept (forest seed 1 with it on and the old cone floor: 49 goals abandoned, session 6)

@@ -115,6 +115,7 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
     for (auto& m : column_memo_) m.generation = 0;
     memo_generation_ = 1;
   }
+  int lowest_below = std::numeric_limits<int>::max();  // the lowest of the columns' highest occupied cells under the sensor
   auto columnAt = [&](double x, double y) -> const ColumnMemo& {
     const auto gx = static_cast<std::int64_t>(std::floor(x / res)) - gx0, gy = static_cast<std::int64_t>(std::floor(y / res)) - gy0;
     ColumnMemo& m = column_memo_[static_cast<std::size_t>(std::clamp<std::int64_t>(gy, 0, gn - 1) * gn + std::clamp<std::int64_t>(gx, 0, gn - 1))];
@@ -123,6 +124,7 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
       const auto below = occ.firstOccupiedInColumn(x, y, static_cast<int>(k_top), k_min);
       const auto above = occ.firstOccupiedInColumn(x, y, static_cast<int>(k_top) + 1, k_max);
       m.below = below ? *below : std::numeric_limits<int>::min();
+      if (below && *below < k_top) lowest_below = std::min(lowest_below, *below);  // one at the sensor's height ends the rays
       m.above = above ? *above : std::numeric_limits<int>::max();
     }
     return m;
@@ -188,11 +190,14 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
       claim_top_[i] = std::min(claim_top_[i], static_cast<float>(q.z() + d_top * t_high));
     }
   }
+  const float lowest_surface = cfg_.floor_at_lowest_surface && lowest_below != std::numeric_limits<int>::max()
+                                   ? static_cast<float>(static_cast<double>(lowest_below + 1) * res)
+                                   : -std::numeric_limits<float>::infinity();
   for (std::int64_t j = 0; j < ny; ++j) {
     for (std::int64_t i = 0; i < nx; ++i) {
       const auto k = static_cast<std::size_t>(j * nx + i);
       if (shadow_[k] || !std::isfinite(claim_[k]) || !withinRange(x0 + i, y0 + j, q)) continue;
-      merge(slot(x0 + i, y0 + j), claim_[k], std::min(claim_top_[k], spanTop(x0 + i, y0 + j, q)));
+      merge(slot(x0 + i, y0 + j), std::max(claim_[k], lowest_surface), std::min(claim_top_[k], spanTop(x0 + i, y0 + j, q)));
     }
   }
 }

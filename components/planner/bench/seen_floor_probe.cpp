@@ -6,7 +6,8 @@
 // that brought the floor under the robot's bottom (z - clearance_m) the beam's path towards the
 // point with the world's truth and the map's occupied cells under it; at the end the spans,
 // truth and map cells of the columns around the point. The truth world is rebuilt from WORLD
-// and SEED (sim::makeWorld), as the simulator does.
+// and SEED (sim::makeWorld), as the simulator does. In the forest the floor behind occluders
+// is off, as config/scenarios/forest.yaml has it.
 //
 //   seen_floor_probe DIR WORLD SEED X,Y,Z T_END_S
 #include <cmath>
@@ -50,6 +51,7 @@ int run(int argc, char** argv) {
   const core::TimeNs t_end = core::fromSec(t_end_s);
   core::SeenFloorConfig cfg;  // config/planner.yaml's seen_floor defaults
   cfg.enabled = true;
+  cfg.floor_behind_occluders = wc.kind != "forest";  // config/scenarios/forest.yaml turns it off
   core::SeenFloor floor(cfg);
   map::GridReplica grid;
   bench::MapOdomFeed feed(files.map_odom);

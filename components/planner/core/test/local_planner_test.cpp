@@ -939,3 +939,41 @@ TEST(CorridorOpt, KeepsFixedWaypointsAndRejectsBadInput) {
   EXPECT_THROW(optimizeInCorridor(boxes, w, T, Vec3::Zero(), Vec3::Zero(), {false, false}, CorridorOptConfig{}),
                std::invalid_argument);
 }
+
+// A ground the map holds only here and there (grazing returns, 2 hits per cell): a cell every
+// 1.5 m. From 0.75 m the -7 deg beam would meet the ground 6.1 m out, but where the map has no
+// cell the sweep lets it go on under the ground (forest seed 1, 466.9 s: claims at -0.68 m 11 m
+// out; the robot then flew into the ground). With floor_at_lowest_surface no claim goes under
+// the top of the lowest cell the sweep met (the ground's, 0.1 m); floor_behind_occluders is
+// off here, as in the forest scenario.
+TEST(SeenFloor, NoClaimUnderTheLowestSurfaceTheSweepMet) {
+  TestGrid g(Vec3(-20, -20, -2), Vec3(20, 20, 4), 0.1);
+  for (double x = -15.0; x <= 15.0; x += 1.5)
+    for (double y = -15.0; y <= 15.0; y += 1.5) g.addBox(Vec3(x, y, 0.0), Vec3(x + 0.05, y + 0.05, 0.05));
+  const Vec3 q(0.02, 0.02, 0.75);
+  core::SeenFloorConfig c;
+  c.floor_behind_occluders = false;
+  c.floor_at_lowest_surface = false;
+  core::SeenFloor through(c);
+  through.addSensorPose(q, &g);
+  c.floor_at_lowest_surface = true;
+  core::SeenFloor held(c);
+  held.addSensorPose(q, &g);
+  float lowest_through = std::numeric_limits<float>::infinity(), lowest_held = lowest_through;
+  int columns = 0;
+  for (double x = -12.5; x <= 12.5; x += 0.5)
+    for (double y = -12.5; y <= 12.5; y += 0.5) {
+      const float a = through.floorAt(x + 0.25, y + 0.25), b = held.floorAt(x + 0.25, y + 0.25);
+      if (!std::isfinite(a)) continue;
+      ASSERT_TRUE(std::isfinite(b)) << "the same columns are claimed: " << x << " " << y;
+      lowest_through = std::min(lowest_through, a);
+      lowest_held = std::min(lowest_held, b);
+      EXPECT_GE(b, std::min(a, 0.75f) - 1e-6f) << "it only raises the claims";
+      ++columns;
+    }
+  EXPECT_GT(columns, 1000);
+  EXPECT_LT(lowest_through, -0.3f) << "the beams went on under the ground where the map had no cell";
+  EXPECT_GE(lowest_held, 0.1f - 1e-5f) << "no claim under the ground's top";
+  // A wall at the sensor's height ends its rays: it is no surface under the sensor (the
+  // claims beside it stay the cone's, SeenFloor.TheBodyMustNotReachIntoAWallsColumn).
+}

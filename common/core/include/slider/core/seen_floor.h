@@ -70,6 +70,12 @@ struct SeenFloorConfig {
   double sweep_delay_s = 1.0;      // [0, 10]: addPose sweeps a pose's beams this late (the body at once)
   bool floor_behind_occluders = true;  // behind an occupied cell a ray passed over, no claim under its top + occluder_margin_m
   double occluder_margin_m = 0.2;  // [0, 5]
+  // No claim of an occluded sweep under the top of the lowest occupied map cell the sweep met
+  // under the sensor (of each column it asked, the highest under the sensor's cell): beams do not pass through the ground, but a ground met at grazing
+  // incidence is only here and there in the map (2 hits per cell), and the sweep's beams went
+  // on under it where it was not (forest seed 1, 466.9 s: claims at -0.68 m, 11 m from a
+  // pose at 0.75 m, and the robot flew into the ground at 4.5 m/s).
+  bool floor_at_lowest_surface = true;
   void validate() const;           // throws std::invalid_argument naming the field
 };
 
