@@ -37,6 +37,9 @@
 // descend) no claim goes under the cell's top + occluder_margin_m (floor_behind_occluders): a flat roof is met only at
 // the -7 deg beam's grazing incidence and seldom makes a cell, its wall does (campus seed 1,
 // 1364 s: claims 0.5 m into a roof at 9.0 m the map did not hold, its wall it held to 8.9 m).
+// Nor does any claim of a sweep go under the top of the lowest occupied cell it met under the
+// sensor (floor_at_lowest_surface): a ground met at grazing incidence is in the map only here
+// and there, and between its cells the beams went on under it (forest seed 1, 466.9 s).
 // Tiles of 16 x 16 columns in a hash. The floor must only claim what the map still knows:
 // the sliding map forgets the cells that leave its window, so forgetOutside(window) forgets
 // those columns too (else a robot back in an area swept minutes ago would descend into
@@ -71,10 +74,11 @@ struct SeenFloorConfig {
   bool floor_behind_occluders = true;  // behind an occupied cell a ray passed over, no claim under its top + occluder_margin_m
   double occluder_margin_m = 0.2;  // [0, 5]
   // No claim of an occluded sweep under the top of the lowest occupied map cell the sweep met
-  // under the sensor (of each column it asked, the highest under the sensor's cell): beams do not pass through the ground, but a ground met at grazing
-  // incidence is only here and there in the map (2 hits per cell), and the sweep's beams went
-  // on under it where it was not (forest seed 1, 466.9 s: claims at -0.68 m, 11 m from a
-  // pose at 0.75 m, and the robot flew into the ground at 4.5 m/s).
+  // under the sensor (of each column it asked, the highest under the sensor's cell): beams do
+  // not pass through the ground, but a ground met at grazing incidence is only here and there
+  // in the map (2 hits per cell), and the sweep's beams went on under it where it was not
+  // (forest seed 1, 466.9 s: claims at -0.68 m, 11 m from a pose at 0.75 m, and the robot
+  // flew into the ground at 4.5 m/s).
   bool floor_at_lowest_surface = true;
   void validate() const;           // throws std::invalid_argument naming the field
 };
