@@ -1,6 +1,7 @@
 // Two (or three) real processes on a private DDS domain with the loopback-only config:
 // delivery, late-joiner catch-up on a transient-local topic, invalid samples dropped and
-// counted, clean shutdown on SIGINT/SIGTERM, one-line start-up errors.
+// counted, clean shutdown on SIGINT/SIGTERM (also at any moment of a busy process), one-line
+// start-up errors.
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -47,6 +48,25 @@ TEST_F(DdsTransport, DeliveryBetweenTwoProcessesAndCleanShutdown) {
   EXPECT_EQ(pub.wait(2s), 0) << readFile(pub.logFile());
   EXPECT_EQ(sub.wait(2s), 0) << readFile(sub.logFile());
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 1500ms);
+}
+
+// SIGTERM at any moment of a busy process, and again while it stops, ends it cleanly (exit 0,
+// final stats), never a hang: until session 16 a signal handler set the executor's guard
+// condition and could wait for ever on the Cyclone lock the interrupted main thread held (a
+// lockstep frontier hung 25 min after run_sim.sh stopped it). Now a thread takes the signals.
+TEST_F(DdsTransport, SigtermAtAnyMomentStopsABusyProcessCleanly) {
+  const std::string out = dir_ + "/busy_sub.txt";
+  Process sub = probe("busy_sub", {"mode=sub_odom", "out_file=" + out});
+  for (int k = 0; k < 8; ++k) {
+    Process pub = probe("busy_pub" + std::to_string(k), {"mode=pub_odom", "count=100000", "period_s=0.001"});
+    ASSERT_TRUE(waitFor([&] { return readFile(pub.logFile()).find("started") != std::string::npos; }, 10s))
+        << readFile(pub.logFile());
+    std::this_thread::sleep_for(std::chrono::milliseconds(50 + 37 * k));  // spinning at 1 kHz
+    for (int n = 0; n < 1 + k % 3; ++n) pub.signal(SIGTERM);              // and again while it stops
+    EXPECT_EQ(pub.wait(5s), 0) << "round " << k << ": " << readFile(pub.logFile());
+  }
+  sub.signal(SIGTERM);
+  EXPECT_EQ(sub.wait(5s), 0) << readFile(sub.logFile());
 }
 
 TEST_F(DdsTransport, LateJoinerCatchesUpOnTransientLocalTopic) {

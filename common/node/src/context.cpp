@@ -2,12 +2,14 @@
 
 #include <CLI/CLI.hpp>
 
-#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
+#include <pthread.h>
+#include <thread>
 
 #ifndef SLIDER_SOURCE_CONFIG_DIR
 #define SLIDER_SOURCE_CONFIG_DIR "config"
@@ -16,17 +18,36 @@
 namespace slider::node {
 namespace {
 
-std::atomic<dds::Executor*> g_executor{nullptr};
-
-void onSignal(int) {
-  if (auto* e = g_executor.load()) e->requestStop();
-}
+std::mutex g_executor_mutex;  // the signal thread uses g_executor only under it (spin's end clears it)
+dds::Executor* g_executor = nullptr;
+bool g_spun = false;  // a Context has spun: a signal after it is a stop already under way
 
 config::Config loadConfig(const NodeOptions& o) {
   return config::Config::loadFiles(o.config_files, o.overrides);
 }
 
 }  // namespace
+
+void takeStopSignals() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set, nullptr);  // inherited by every thread created after this
+    std::thread([set] {
+      for (;;) {
+        int sig = 0;
+        if (sigwait(&set, &sig) != 0) continue;
+        const std::lock_guard<std::mutex> lock(g_executor_mutex);
+        if (g_executor != nullptr) g_executor->requestStop();  // an ordinary thread: Cyclone's locks are fine here
+        else if (!g_spun) std::_Exit(128 + sig);              // not spinning yet: as the default action
+        // after spin: the process is already stopping
+      }
+    }).detach();
+  });
+}
 
 std::string defaultConfigDir() {
   if (const char* d = std::getenv("SLIDER_CONFIG_DIR")) return d;
@@ -128,18 +149,22 @@ void Context::spin() {
 }
 
 void Context::spinWith(const std::function<void()>& body) {
-  g_executor = &executor_;
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
+  {
+    const std::lock_guard<std::mutex> lock(g_executor_mutex);
+    g_executor = &executor_;
+    g_spun = true;
+  }
   while (!executor_.stopRequested()) body();
   stats_.setState(core::ComponentState::kStopping);
   for (auto& cb : shutdown_cbs_) cb();
   publishStats(now());
+  const std::lock_guard<std::mutex> lock(g_executor_mutex);
   g_executor = nullptr;
 }
 
 int runNode(int argc, char** argv, const std::string& name, const std::function<std::shared_ptr<void>(Context&)>& factory) {
   const std::string prog = "slider_" + name;
+  takeStopSignals();  // before the first DDS thread
   NodeOptions o;
   o.name = name;
   CLI::App app{prog + ": SLIDER-DDS " + name + " component"};

@@ -203,6 +203,7 @@ class Recorder {
 }  // namespace
 
 int main(int argc, char** argv) {
+  node::takeStopSignals();
   CLI::App app{"slider_record: records lidar/points, odom, map/update and frontier/clusters for the benchmarks"};
   node::NodeOptions o;
   o.name = "record";

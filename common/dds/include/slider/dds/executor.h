@@ -32,7 +32,7 @@ class Executor {
   // Called after every wake-up, with the number of samples handled (lockstep acks, stats).
   void addHook(Hook hook);
 
-  // Thread- and signal-safe: wakes spin() and makes it return.
+  // Thread-safe (not async-signal-safe: it takes Cyclone's locks): wakes spin() and makes it return.
   void requestStop();
   [[nodiscard]] bool stopRequested() const;
 
