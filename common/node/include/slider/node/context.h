@@ -151,11 +151,12 @@ class Context {
 // Parses the command line, sets up logging, builds the Context and the node, spins, and
 // turns start-up failures into one clear line on stderr and a non-zero exit code.
 // SIGINT and SIGTERM stop the spinning Context (requestStop; before the first spin they end
-// the process, as their default action; after it they are ignored: it is stopping). They are blocked in every thread and taken by a thread of
-// their own with sigwait, not by a handler: a handler that set the executor's guard condition
-// could interrupt the main thread inside Cyclone holding that guard's lock and wait on it for
-// ever (session 16: a lockstep frontier stopped by run_sim.sh hung 25 min with SIGTERM blocked
-// in its handler). Call it first in main(), before any DDS entity exists; runNode does.
+// the process, as their default action; after it they are ignored: it is stopping). They are
+// blocked in every thread and taken by a thread of their own with sigwait, not by a handler:
+// a handler that set the executor's guard condition could interrupt the main thread inside
+// Cyclone holding that guard's lock and wait on it for ever (session 16: a lockstep frontier
+// stopped by run_sim.sh hung 25 min with SIGTERM blocked in its handler). Call it first in
+// main(), before any DDS entity exists; runNode does.
 void takeStopSignals();
 
 int runNode(int argc, char** argv, const std::string& name, const std::function<std::shared_ptr<void>(Context&)>& factory);
