@@ -1,7 +1,7 @@
 # Test support shared by component and integration tests.
 add_library(slider_test_support STATIC support/process.cpp)
 target_include_directories(slider_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(slider_test_support PUBLIC slider::node)
+target_link_libraries(slider_test_support PUBLIC slider::node GTest::gtest)
 slider_target_defaults(slider_test_support)
 
 slider_add_node(NAME slider_dds_probe SOURCES tools/dds_probe.cpp)

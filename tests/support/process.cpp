@@ -7,7 +7,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -161,7 +164,21 @@ std::string readFile(const std::string& path) {
 
 std::string tempDir(const std::string& prefix) {
   std::string tmpl = (std::filesystem::temp_directory_path() / (prefix + "_XXXXXX")).string();
-  if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
+  if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp " + tmpl + ": " + std::strerror(errno));
+  // Removed when the process exits, unless a test of it failed (the logs are then the evidence)
+  // or SLIDER_KEEP_TEST_DIRS is set. Forked children exit with _exit and never run this.
+  static std::vector<std::string> made;
+  if (made.empty()) std::atexit([] {
+    const char* keep = std::getenv("SLIDER_KEEP_TEST_DIRS");
+    const auto* unit = ::testing::UnitTest::GetInstance();
+    if ((keep != nullptr && *keep != '\0') || unit->Failed()) {
+      for (const auto& d : made) std::fprintf(stderr, "test directory kept: %s\n", d.c_str());
+      return;
+    }
+    std::error_code e;
+    for (const auto& d : made) std::filesystem::remove_all(d, e);
+  });
+  made.push_back(tmpl);
   return tmpl;
 }
 

@@ -42,6 +42,8 @@ std::uint32_t randomDomain();  // a domain id in [1, 99] or [200, 230] claimed f
 // Environment for a loopback-only private DDS domain.
 std::map<std::string, std::string> ddsEnv(std::uint32_t domain);
 std::string readFile(const std::string& path);
+// A fresh directory under $TMPDIR, removed at exit unless a test failed or
+// SLIDER_KEEP_TEST_DIRS is set (its path is then printed).
 std::string tempDir(const std::string& prefix);
 // Polls `pred` every 20 ms until true or timeout; returns pred().
 bool waitFor(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
