@@ -11,6 +11,7 @@
 #include <string>
 #include <utility>
 
+#include "frontier_config_reader.h"
 #include "slider/frontier/frontier_detector.h"
 #include "slider/map/grid_replica.h"
 #include "slider/node/context.h"
@@ -23,42 +24,7 @@ class FrontierNode {
  public:
   explicit FrontierNode(node::Context& ctx) : ctx_(ctx) {
     auto c = ctx.config();
-    std::string mode = "local";
-    c.getChoice("mode", mode, {"local", "global"});
-    cfg_.mode = mode == "global" ? FrontierMode::kGlobalMap : FrontierMode::kLocalHistory;
-    c.get("voxel_size_m", cfg_.voxel_size_m, {0.05, 2.0}, "m");
-    c.get("max_range_m", cfg_.max_range_m, {0.1, 100.0}, "m");
-    auto lidar = c.section("lidar");
-    lidar.get("good_range_m", cfg_.lidar.good_range_m, {0.1, 100.0}, "m");
-    lidar.get("min_elevation_deg", cfg_.lidar.min_elevation_deg, {-90.0, 90.0}, "deg");
-    lidar.get("max_elevation_deg", cfg_.lidar.max_elevation_deg, {-90.0, 90.0}, "deg");
-    auto cam = c.section("camera");
-    cam.get("good_range_m", cfg_.camera.good_range_m, {0.1, 100.0}, "m");
-    cam.get("min_elevation_deg", cfg_.camera.min_elevation_deg, {-90.0, 90.0}, "deg");
-    cam.get("max_elevation_deg", cfg_.camera.max_elevation_deg, {-90.0, 90.0}, "deg");
-    cam.get("max_incidence_deg", cfg_.camera_max_incidence_deg, {0.1, 90.0}, "deg");
-    auto hist = c.section("history");
-    hist.get("min_dist_m", cfg_.history_min_dist_m, {0.01, 10.0}, "m");
-    hist.get("min_angle_deg", cfg_.history_min_angle_deg, {0.1, 180.0}, "deg");
-    hist.get("max_raycasts", cfg_.max_history_raycasts, {1, 100000});
-    hist.get("occlusion_backoff_m", cfg_.occlusion_backoff_m, {0.0, 2.0}, "m");
-    auto cl = c.section("cluster");
-    cl.get("lambda1", cfg_.cluster_lambda1, {0.001, 100.0}, "1/m");
-    cl.get("lambda2", cfg_.cluster_lambda2, {0.0, 100.0});
-    cl.get("threshold", cfg_.cluster_threshold, {-100.0, 100.0});
-    cl.get("neighbor_radius_m", cfg_.cluster_neighbor_radius_m, {0.01, 5.0}, "m");
-    cl.get("max_normal_dev_deg", cfg_.cluster_max_normal_dev_deg, {0.1, 180.0}, "deg");
-    cl.get("max_extent_m", cfg_.cluster_max_extent_m, {0.1, 100.0}, "m");
-    cl.get("min_voxels", cfg_.min_cluster_voxels, {1, 100000}, "voxels");
-    cl.get("single_update_box", cfg_.single_update_box);
-    cl.get("grow_in_place", cfg_.grow_clusters_in_place);
-    auto surf = c.section("surface");
-    surf.get("max_normal_z", cfg_.surface_max_normal_z, {0.0, 1.0});
-    surf.get("min_z_m", cfg_.surface_min_z_m, {-1e6, 1e6}, "m");
-    surf.get("max_z_m", cfg_.surface_max_z_m, {-1e6, 1e6}, "m");
-    c.get("recheck_radius_m", cfg_.recheck_radius_m, {0.0, 100.0}, "m");
-    c.get("recheck_nearby_clusters", cfg_.recheck_nearby_clusters);
-    c.get("lowest_view_height_m", cfg_.lowest_view_height_m, {-1e4, 1e4}, "m");
+    readDetectorConfig(c, cfg_);
     c.get("full_state_period_s", full_state_period_s_, {0.1, 600.0}, "s");
     c.get("max_pending_scans", max_pending_, {1, 100}, "scans");
     auto ck = c.section("checkpoint");
