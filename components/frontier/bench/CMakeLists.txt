@@ -9,3 +9,12 @@ if(TARGET sliding_map_core)
       ${CMAKE_SOURCE_DIR}/components/topology/bench)
   endif()
 endif()
+# frontier_probe: why camera frontiers stay open beside a recorded flight's path (the detector's
+# view test against the truth world's, per scan).
+if(SLIDER_BUILD_BENCH AND TARGET sim_core AND TARGET slider::node)
+  add_executable(frontier_probe frontier_probe.cpp)
+  target_link_libraries(frontier_probe PRIVATE frontier_core sim_core slider::map slider::node nlohmann_json::nlohmann_json)
+  target_include_directories(frontier_probe PRIVATE ${CMAKE_SOURCE_DIR}/components/topology/bench
+    ${CMAKE_SOURCE_DIR}/components/frontier/node)
+  slider_target_defaults(frontier_probe)
+endif()

@@ -94,6 +94,31 @@ TEST(FrontierDetector, WallAt8mIsACameraFrontier) {
   EXPECT_EQ(up.delta.version, 1u);
 }
 
+// The search band's top (FrontierConfig::surface_max_z_m; the garage's 3.6 m under its 3.8 m
+// ceiling slab): no wall voxel centred above it is a frontier, those under it still are.
+TEST(FrontierDetector, NoFrontierAboveTheSearchBandsTop) {
+  WallScene s(8.0);  // wall from 0.5 to 3.0 m
+  auto heights = [](const FrontierDetector& det) {
+    std::pair<std::size_t, std::size_t> below_above{0, 0};
+    for (const auto id : det.clusterIds()) {
+      const auto* c = det.cluster(id);
+      for (std::size_t i = 0; i < c->size(); ++i) (c->voxels_w[3 * i + 2] > 2.0f ? below_above.second : below_above.first)++;
+    }
+    return below_above;
+  };
+  FrontierDetector open(FrontierConfig{});
+  open.processScan(generateScan(s.world, at(0, 0), ScanPattern{}), s.world);
+  const auto [open_below, open_above] = heights(open);
+  ASSERT_GT(open_above, 20u);  // the wall's upper part is a camera frontier without the limit
+  FrontierConfig c;
+  c.surface_max_z_m = 2.0;
+  FrontierDetector capped(c);
+  capped.processScan(generateScan(s.world, at(0, 0), ScanPattern{}), s.world);
+  const auto [below, above] = heights(capped);
+  EXPECT_EQ(above, 0u);
+  EXPECT_GT(below, open_below * 9 / 10);  // under the top nothing changes (clusters regroup)
+}
+
 TEST(FrontierDetector, WallAt12_5mIsALidarFrontier) {
   WallScene s(12.5);
   FrontierDetector det(FrontierConfig{});
