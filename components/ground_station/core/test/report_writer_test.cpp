@@ -20,11 +20,11 @@ namespace fs = std::filesystem;
 
 fs::path baseDir() { return fs::temp_directory_path() / ("gs_report_test_" + std::to_string(::getpid())); }
 
-// Removes the test output at the end unless SLIDER_KEEP_TEST_OUTPUT is set (to look at the plots).
+// Removes the test output at the end unless SLIDER_KEEP_TEST_DIRS is set (to look at the plots).
 class CleanUp : public ::testing::Environment {
  public:
   void TearDown() override {
-    if (std::getenv("SLIDER_KEEP_TEST_OUTPUT") == nullptr) fs::remove_all(baseDir());
+    if (std::getenv("SLIDER_KEEP_TEST_DIRS") == nullptr) fs::remove_all(baseDir());
   }
 };
 [[maybe_unused]] ::testing::Environment* const kCleanUp = ::testing::AddGlobalTestEnvironment(new CleanUp);

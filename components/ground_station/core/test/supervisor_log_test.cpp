@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -13,8 +14,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+fs::path baseDir() { return fs::temp_directory_path() / ("gs_supervisor_test_" + std::to_string(::getpid())); }
+
+// Removes the test output at the end unless SLIDER_KEEP_TEST_DIRS is set.
+class CleanUp : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (std::getenv("SLIDER_KEEP_TEST_DIRS") == nullptr) fs::remove_all(baseDir());
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kCleanUp = ::testing::AddGlobalTestEnvironment(new CleanUp);
+
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gs_supervisor_test_" + std::to_string(::getpid())) / name;
+  const fs::path d = baseDir() / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
