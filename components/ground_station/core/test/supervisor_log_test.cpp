@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "slider/ground_station/report_writer.h"
+#include "test_dirs.h"
 #include "slider/ground_station/supervisor_log.h"
 
 namespace slider::ground_station {
@@ -14,16 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path baseDir() { return fs::temp_directory_path() / ("gs_supervisor_test_" + std::to_string(::getpid())); }
-
-// Removes the test output at the end unless SLIDER_KEEP_TEST_DIRS is set.
-class CleanUp : public ::testing::Environment {
- public:
-  void TearDown() override {
-    if (std::getenv("SLIDER_KEEP_TEST_DIRS") == nullptr) fs::remove_all(baseDir());
-  }
-};
-[[maybe_unused]] ::testing::Environment* const kCleanUp = ::testing::AddGlobalTestEnvironment(new CleanUp);
+// Removed at the end unless SLIDER_KEEP_TEST_DIRS is set (test_dirs.h).
+const fs::path kBaseDir = testing::testBaseDir("gs_supervisor_test");
+fs::path baseDir() { return kBaseDir; }
 
 fs::path tempDir(const std::string& name) {
   const fs::path d = baseDir() / name;
