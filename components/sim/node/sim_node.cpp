@@ -6,6 +6,7 @@
 
 #include "slider/node/context.h"
 #include "slider/node/lockstep.h"
+#include "sim_config_reader.h"
 #include "slider/sim/simulator.h"
 
 namespace slider::sim {
@@ -51,33 +52,7 @@ class SimNode {
  private:
   void readConfig() {
     auto c = ctx_.config();
-    auto w = c.section("world");
-    w.getChoice("kind", cfg_.world.kind, {"forest", "garage", "campus", "file"});
-    w.get("seed", cfg_.world.seed);
-    w.get("resolution_m", cfg_.world.resolution_m, {0.01, 1.0}, "m");
-    w.get("density", cfg_.world.density, {0.1, 3.0});
-    w.get("map_path", cfg_.world.map_path);
-    std::vector<double> bounds, start;
-    w.get("map_bounds", bounds, 6);
-    if (!bounds.empty()) {
-      core::Aabb b;
-      b.extend(core::Vec3(bounds[0], bounds[1], bounds[2]));
-      b.extend(core::Vec3(bounds[3], bounds[4], bounds[5]));
-      cfg_.world.map_bounds = b;
-    }
-    w.get("map_padding_m", cfg_.world.map_padding_m, {0.0, 50.0}, "m");
-    w.get("map_add_ground", cfg_.world.map_add_ground);
-    w.get("start", start, 4);  // x y z yaw (m, m, m, rad)
-    if (!start.empty()) cfg_.world.start_pose_w = core::Pose::fromYaw(core::Vec3(start[0], start[1], start[2]), start[3]);
-
-    auto t = c.section("targets");
-    t.get("count", cfg_.targets.count, {0, 587});
-    t.get("seed", cfg_.targets.seed);
-    t.get("first_tag_id", cfg_.targets.first_tag_id, {0, 586});
-    t.get("min_height_m", cfg_.targets.min_height_m, {0.0, 100.0}, "m");
-    t.get("max_height_m", cfg_.targets.max_height_m, {0.0, 100.0}, "m");
-    t.get("min_separation_m", cfg_.targets.min_separation_m, {0.0, 100.0}, "m");
-    t.get("max_normal_z", cfg_.targets.max_normal_z, {0.0, 1.0});
+    readWorldConfig(c, cfg_);
 
     auto l = c.section("lidar");
     l.get("points_per_scan", cfg_.lidar.points_per_scan, {1, 1000000});
@@ -99,17 +74,6 @@ class SimNode {
     cam.get("threads", cfg_.camera.threads, {1, 16});
     cam.get("shading_step", cfg_.camera.shading_step, {1, 8});
 
-    auto o = c.section("observation");
-    o.get("r_good_m", cfg_.observation.r_good_m, {0.1, 50.0}, "m");
-    o.get("r_camera_m", cfg_.observation.r_camera_m, {0.1, 50.0}, "m");
-    o.get("max_view_angle_deg", cfg_.observation.max_view_angle_deg, {1.0, 90.0}, "deg");
-
-    auto v = c.section("vehicle");
-    v.get("robot_radius_m", cfg_.vehicle.robot_radius_m, {0.01, 2.0}, "m");
-    v.get("v_max_mps", cfg_.vehicle.v_max_mps, {0.1, 50.0}, "m/s");
-    v.get("a_max_mps2", cfg_.vehicle.a_max_mps2, {0.1, 100.0}, "m/s^2");
-    v.get("limit_tolerance", cfg_.vehicle.limit_tolerance, {0.0, 1.0});
-    cfg_.targets.robot_radius_m = cfg_.vehicle.robot_radius_m;
     c.get("coverage_period_s", cfg_.coverage_period_s, {0.01, 60.0}, "s");
 
     auto k = c.section("clock");
