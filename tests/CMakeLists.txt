@@ -33,3 +33,10 @@ if(TARGET slider_record)
   target_include_directories(record_node_test PRIVATE ${CMAKE_SOURCE_DIR}/components/topology/bench)
   add_dependencies(record_node_test slider_record)
 endif()
+
+# target_probe as a real process: verdicts on hand-made passes, bad input a one-line error.
+if(TARGET target_probe)
+  slider_add_test(NAME target_probe_test LABEL component SOURCES component/target_probe_test.cpp
+    DEPS slider_test_support sim_core nlohmann_json::nlohmann_json TIMEOUT 120)
+  add_dependencies(target_probe_test target_probe)
+endif()

@@ -592,17 +592,19 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
 constexpr const char* kUsage =
     "usage: planner_bench [--out DIR] [--replay DIR [--max-replans N] [--no-seen-floor]]\n"
     "                     [--closed-loop WORLD[,WORLD...] [--seed N] [--goals N]]\n"
-    "                     [--config PLANNER_YAML] [--set planner.[local.]KEY=VALUE ...]\n";
+    "                     [--config PLANNER_YAML] [--set planner.[local.|selection.]KEY=VALUE ...]\n";
 
 // The planner YAML as the node reads it: the file's planner section, then the --set overrides
 // (every override key must be one read here): limits and local into `local`, and with `planner`
-// its fly_through.
+// its fly_through, mode and selection section.
 void readConfig(const std::string& file, const std::vector<std::string>& overrides, LocalPlannerConfig& local,
                 PlannerConfig* planner) {
   auto read = [&](const config::Section& sec) {
     readLocalConfig(sec, local);
     if (planner != nullptr) {
       sec.get("fly_through", planner->fly_through);
+      TopoGraphPathsConfig paths;  // the replay attaches with the defaults (its own graph paths)
+      readSelectionConfig(sec, local, planner->selector, paths);
     }
   };
   if (!file.empty()) read(config::Config::load(file).section("planner"));

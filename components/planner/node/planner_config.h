@@ -1,8 +1,13 @@
 #pragma once
-// The planner YAML's limits and local sections -> LocalPlannerConfig: shared by the node and
-// planner_bench (--config / --set), so the bench flies what the node would.
+// The planner YAML's limits, local and selection sections -> LocalPlannerConfig and
+// TargetSelectorConfig: shared by the node and planner_bench (--config / --set), so the bench
+// flies and selects what the node would.
+#include <string>
+
 #include "slider/node/config.h"
+#include "slider/planner/graph_paths.h"
 #include "slider/planner/local_planner.h"
+#include "slider/planner/target_selector.h"
 
 namespace slider::planner {
 
@@ -28,6 +33,28 @@ inline void readLocalConfig(const config::Section& planner, LocalPlannerConfig& 
   loc.get("opt_limit_ratio", l.opt_limit_ratio, {0.5, 1.0});
   loc.get("opt_max_iterations", l.opt_max_iterations, {1, 1000});
   l.validate();
+}
+
+// `planner` as above: its mode and selection section. The limits (v_max, yaw_rate_max) come
+// from the local config (readLocalConfig first).
+inline void readSelectionConfig(const config::Section& planner, const LocalPlannerConfig& l, TargetSelectorConfig& s,
+                                TopoGraphPathsConfig& paths) {
+  std::string mode = s.mode == SelectionMode::kGreedyNearest ? "greedy" : "tour";
+  planner.getChoice("mode", mode, {"tour", "greedy"});
+  s.mode = mode == "greedy" ? SelectionMode::kGreedyNearest : SelectionMode::kTour;
+  auto sel = planner.section("selection");
+  sel.get("w_yaw", s.w_yaw, {0.0, 10.0});
+  sel.get("w_direction", s.w_direction, {0.0, 10.0}, "s/rad");
+  sel.get("hysteresis_ratio", s.hysteresis_ratio, {0.01, 1.0});
+  sel.get("follow_previous_tour", s.follow_previous_tour);
+  sel.get("warm_start_tour", s.warm_start_tour);
+  sel.get("goal_reached_dist_m", s.goal_reached_dist_m, {0.01, 10.0}, "m");
+  sel.get("goal_reached_yaw_rad", s.goal_reached_yaw_rad, {0.01, 3.14159}, "rad");
+  sel.get("graph_attach_radius_m", paths.attach_radius_m, {0.1, 1000.0}, "m");
+  s.v_max = l.v_max;
+  s.yaw_rate_max = l.yaw_rate_max;
+  s.validate();
+  paths.validate();
 }
 
 }  // namespace slider::planner

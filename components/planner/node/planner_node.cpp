@@ -27,8 +27,6 @@ class PlannerNode {
  public:
   explicit PlannerNode(node::Context& ctx) : ctx_(ctx) {
     auto c = ctx.config();
-    std::string mode = "tour";
-    c.getChoice("mode", mode, {"tour", "greedy"});
     c.get("replan_period_s", replan_period_s_, {0.01, 10.0}, "s");
     c.get("replan_deviation_m", cfg_.replan_deviation_m, {0.01, 10.0}, "m");
     c.get("max_stuck_replans", cfg_.max_stuck_replans, {1, 1000}, "replans");
@@ -62,17 +60,7 @@ class PlannerNode {
     map_ = core::FlightEnvelopeQuery(replica_, band_min_z_, band_max_z_, seen_floor_ ? &*seen_floor_ : nullptr);
     c.get("home_file", home_file_);
     readLocalConfig(c, cfg_.local);
-    auto sel = c.section("selection");
-    sel.get("w_yaw", cfg_.selector.w_yaw, {0.0, 10.0});
-    sel.get("w_direction", cfg_.selector.w_direction, {0.0, 10.0}, "s/rad");
-    sel.get("hysteresis_ratio", cfg_.selector.hysteresis_ratio, {0.01, 1.0});
-    sel.get("follow_previous_tour", cfg_.selector.follow_previous_tour);
-    sel.get("goal_reached_dist_m", cfg_.selector.goal_reached_dist_m, {0.01, 10.0}, "m");
-    sel.get("goal_reached_yaw_rad", cfg_.selector.goal_reached_yaw_rad, {0.01, 3.14159}, "rad");
-    sel.get("graph_attach_radius_m", paths_cfg_.attach_radius_m, {0.1, 1000.0}, "m");
-    cfg_.selector.mode = mode == "greedy" ? SelectionMode::kGreedyNearest : SelectionMode::kTour;
-    cfg_.selector.v_max = cfg_.local.v_max;
-    cfg_.selector.yaw_rate_max = cfg_.local.yaw_rate_max;
+    readSelectionConfig(c, cfg_.local, cfg_.selector, paths_cfg_);
     cfg_.validate();
     paths_cfg_.validate();
     planner_.emplace(cfg_);

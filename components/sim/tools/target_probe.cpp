@@ -53,7 +53,10 @@ std::vector<Sample> readTrajectory(const nlohmann::json& report, const std::stri
     throw std::runtime_error(path + ": no series.trajectory");
   std::vector<Sample> out;
   for (const auto& row : (*series)["trajectory"]) {
-    if (!row.is_array() || row.size() < 4) throw std::runtime_error(path + ": series.trajectory row is not [t, x, y, z, ...]");
+    const bool numbers = row.is_array() && row.size() >= 4 && row[0].is_number() && row[1].is_number() &&
+                         row[2].is_number() && row[3].is_number();  // a NaN is written as null
+    if (!numbers)
+      throw std::runtime_error(path + ": series.trajectory row " + std::to_string(out.size()) + " is not [t, x, y, z, ...] numbers");
     Sample s{row[0].get<double>(), Vec3(row[1].get<double>(), row[2].get<double>(), row[3].get<double>())};
     if (!std::isfinite(s.t) || !s.p.allFinite()) throw std::runtime_error(path + ": series.trajectory holds a non-finite value at t " + std::to_string(s.t));
     out.push_back(s);

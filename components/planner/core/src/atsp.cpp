@@ -228,9 +228,8 @@ std::vector<int> nearestNeighbour(const Eigen::MatrixXd& c) {
   return p;
 }
 
-// Cheapest insertion of the nodes in the given order (open path, start fixed).
-std::vector<int> insertion(const Eigen::MatrixXd& c, const std::vector<int>& nodes) {
-  std::vector<int> p{0};
+// Cheapest insertion of the nodes in the given order into the open path p (start fixed).
+std::vector<int> insertion(const Eigen::MatrixXd& c, const std::vector<int>& nodes, std::vector<int> p = {0}) {
   for (int v : nodes) {
     double best = std::numeric_limits<double>::infinity();
     std::size_t best_pos = p.size();
@@ -258,23 +257,38 @@ AtspResult solveOpenAtspExact(const Eigen::MatrixXd& cost) {
   return heldKarp(c);
 }
 
-AtspResult solveOpenAtsp(const Eigen::MatrixXd& cost, const AtspConfig& cfg) {
+AtspResult solveOpenAtsp(const Eigen::MatrixXd& cost, const AtspConfig& cfg, const std::vector<int>& warm) {
   cfg.validate();
   const Eigen::MatrixXd c = sanitize(cost);
   const int n = static_cast<int>(c.rows());
+  std::vector<char> in_warm(static_cast<std::size_t>(std::max(n, 0)), 0);
+  for (const int v : warm) {
+    if (v < 1 || v >= n) throw std::invalid_argument("solveOpenAtsp: warm-start node " + std::to_string(v) + " is not in 1.." + std::to_string(n - 1));
+    if (in_warm[static_cast<std::size_t>(v)]) throw std::invalid_argument("solveOpenAtsp: warm-start node " + std::to_string(v) + " given twice");
+    in_warm[static_cast<std::size_t>(v)] = 1;
+  }
   if (n <= cfg.exact_max_nodes) return heldKarp(c);
 
   AtspResult r;
   LocalSearch ls(c, cfg.or_opt_max_len);
-  // Two constructions, each improved to a local optimum; keep the better.
-  std::vector<int> a = nearestNeighbour(c);
-  r.local_search_moves += ls.run(a);
-  std::vector<int> nodes(static_cast<std::size_t>(n - 1));
-  std::iota(nodes.begin(), nodes.end(), 1);
+  std::vector<int> nodes;  // nodes to insert, nearest the start first
+  for (int v = 1; v < n; ++v)
+    if (!in_warm[static_cast<std::size_t>(v)]) nodes.push_back(v);
   std::sort(nodes.begin(), nodes.end(), [&](int x, int y) { return c(0, x) < c(0, y); });
-  std::vector<int> b = insertion(c, nodes);
-  r.local_search_moves += ls.run(b);
-  std::vector<int> best = openPathCost(c, a) <= openPathCost(c, b) ? a : b;
+  std::vector<int> best;
+  if (!warm.empty()) {
+    std::vector<int> p{0};
+    p.insert(p.end(), warm.begin(), warm.end());
+    best = insertion(c, nodes, std::move(p));
+    r.local_search_moves += ls.run(best);
+  } else {
+    // Two constructions, each improved to a local optimum; keep the better.
+    std::vector<int> a = nearestNeighbour(c);
+    r.local_search_moves += ls.run(a);
+    std::vector<int> b = insertion(c, nodes);
+    r.local_search_moves += ls.run(b);
+    best = openPathCost(c, a) <= openPathCost(c, b) ? a : b;
+  }
   double best_cost = openPathCost(c, best);
 
   // Iterated local search: segment-swap kick (the asymmetric double bridge), local search,

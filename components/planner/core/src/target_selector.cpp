@@ -166,7 +166,14 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
       C(i, j) = transition(length(L, i, j, pts[ui], pts[uj]), yaws[ui], yaws[uj]);
       if (i == 0) C(i, j) += robotPenalty(robot_w, velocity_w, pts[uj]);
     }
-  const AtspResult tour = solveOpenAtsp(C, cfg_.atsp);
+  std::unordered_map<std::uint32_t, int> index_of_id;  // VC id -> index into pts (1..nv)
+  for (Eigen::Index j = 1; j <= nv; ++j)
+    index_of_id.emplace(vcs.clusters[vc_order[static_cast<std::size_t>(j - 1)]].id, static_cast<int>(j));
+  std::vector<int> warm;  // the previous tour's VCs still present, in its order
+  if (cfg_.warm_start_tour)
+    for (const std::uint32_t id : previous_tour_)
+      if (const auto it = index_of_id.find(id); it != index_of_id.end()) warm.push_back(it->second);
+  const AtspResult tour = solveOpenAtsp(C, cfg_.atsp, warm);
   res.stats.atsp_nodes = static_cast<int>(nv + 1);
   res.stats.atsp_exact = tour.exact;
   res.stats.new_cost_s = tour.cost;
@@ -183,8 +190,6 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
       for (Eigen::Index j = 1; j <= nv; ++j)
         if (vc_order[static_cast<std::size_t>(j - 1)] == g->vc_index) keep_vc = static_cast<int>(j);
   } else if (cfg_.follow_previous_tour) {
-    std::unordered_map<std::uint32_t, int> index_of_id;  // VC id -> index into pts (1..nv)
-    for (Eigen::Index j = 1; j <= nv; ++j) index_of_id.emplace(vcs.clusters[vc_order[static_cast<std::size_t>(j - 1)]].id, static_cast<int>(j));
     for (const std::uint32_t id : previous_tour_) {
       const auto it = index_of_id.find(id);
       if (it == index_of_id.end()) continue;

@@ -148,3 +148,58 @@ TEST(Atsp, BadInputRejected) {
   EXPECT_TRUE(solveOpenAtsp(Eigen::MatrixXd(0, 0)).order.empty());
   EXPECT_EQ(solveOpenAtsp(Eigen::MatrixXd::Zero(1, 1)).order, std::vector<int>{0});
 }
+
+TEST(Atsp, WarmStartRejectsBadNodes) {
+  std::mt19937 rng(3);
+  const auto c = randomInstance(20, rng);
+  EXPECT_THROW(solveOpenAtsp(c, {}, {0, 1}), std::invalid_argument);   // the start is not a warm node
+  EXPECT_THROW(solveOpenAtsp(c, {}, {3, 20}), std::invalid_argument);  // out of range
+  EXPECT_THROW(solveOpenAtsp(c, {}, {3, 5, 3}), std::invalid_argument);
+  EXPECT_THROW(solveOpenAtsp(c.topLeftCorner(5, 5), {}, {7}), std::invalid_argument);  // checked on exact instances too
+}
+
+// A replan sequence: 200 points, each step the start moves and 4 points go, 4 new ones come.
+// Warm-started from the previous step's tour (its surviving points in order), the tours are
+// valid, no dearer than the cold solver's with the same budget and found with fewer local-search
+// moves (the search goes on where the last one stopped). The instance is seeded, so the figures
+// are fixed (warm 91957 vs cold 92247, 2375 vs 2924 moves); ignoring `warm` makes the two
+// sequences equal and the test fail.
+TEST(Atsp, WarmStartFromThePreviousTourBeatsAColdStartOverReplans) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 100.0);
+  struct Pt { Eigen::Vector2d p; int id; };
+  std::vector<Pt> pts;
+  int next_id = 0;
+  for (int k = 0; k < 200; ++k) pts.push_back({{u(rng), u(rng)}, next_id++});
+  Eigen::Vector2d start(50, 50);
+  std::vector<int> prev_ids;  // previous warm tour, by point id
+  double cold_sum = 0.0, warm_sum = 0.0;
+  long cold_moves = 0, warm_moves = 0;
+  for (int step = 0; step < 30; ++step) {
+    const int n = static_cast<int>(pts.size()) + 1;
+    Eigen::MatrixXd c(n, n);
+    auto at = [&](int i) { return i == 0 ? start : pts[static_cast<std::size_t>(i - 1)].p; };
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) c(i, j) = (i == j || j == 0) ? 0.0 : (at(i) - at(j)).norm() + (i == 0 ? 0.0 : 0.1 * j);
+    std::vector<int> warm;
+    for (int id : prev_ids)
+      for (int i = 1; i < n; ++i)
+        if (pts[static_cast<std::size_t>(i - 1)].id == id) warm.push_back(i);
+    const auto cold = solveOpenAtsp(c);
+    const auto hot = solveOpenAtsp(c, {}, warm);
+    cold_moves += cold.local_search_moves;
+    warm_moves += hot.local_search_moves;
+    ASSERT_TRUE(isPermutationFromZero(hot.order, n)) << "step " << step;
+    EXPECT_NEAR(hot.cost, openPathCost(c, hot.order), 1e-9);
+    cold_sum += cold.cost;
+    warm_sum += hot.cost;
+    prev_ids.clear();
+    for (std::size_t k = 1; k < hot.order.size(); ++k) prev_ids.push_back(pts[static_cast<std::size_t>(hot.order[k] - 1)].id);
+    // Move on: the start toward the tour's first point, 4 points seen, 4 new.
+    start += 0.5 * (at(hot.order[1]) - start);
+    for (int k = 0; k < 4; ++k) pts.erase(pts.begin() + static_cast<std::ptrdiff_t>(rng() % pts.size()));
+    for (int k = 0; k < 4; ++k) pts.push_back({{u(rng), u(rng)}, next_id++});
+  }
+  EXPECT_LT(warm_sum, cold_sum);
+  EXPECT_LT(warm_moves, cold_moves);
+}

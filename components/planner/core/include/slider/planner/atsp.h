@@ -33,7 +33,12 @@ struct AtspResult {
 };
 
 // Throws std::invalid_argument when the matrix is not square or holds NaN / negative costs.
-AtspResult solveOpenAtsp(const Eigen::MatrixXd& cost, const AtspConfig& cfg = {});
+// `warm`: an order of some of the nodes 1..n-1 (e.g. the previous replan's tour of the nodes
+// still present). When given on an instance beyond Held-Karp, it is the one construction: the
+// other nodes are inserted where they cost least, then the local search and the iterated local
+// search run from it as from a cold construction (a replan's tour improves on the last one's
+// instead of starting over). Throws std::invalid_argument for an index out of range or twice.
+AtspResult solveOpenAtsp(const Eigen::MatrixXd& cost, const AtspConfig& cfg = {}, const std::vector<int>& warm = {});
 
 // Exact Held-Karp (O(2^n n^2)); throws std::invalid_argument for n > 20.
 AtspResult solveOpenAtspExact(const Eigen::MatrixXd& cost);

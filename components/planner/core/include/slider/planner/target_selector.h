@@ -31,6 +31,9 @@ struct TargetSelectorConfig {
   double no_path_factor = 3.0;         // no graph path: Euclidean distance times this, [1, 100]
   double hysteresis_ratio = 0.8;       // switch goal only if new cost < ratio * keep cost, (0, 1]
   bool follow_previous_tour = false;    // tour mode, no current goal: the same hysteresis for the previous tour's first VC still present
+  // Tour mode: the ATSP starts from the previous replan's tour (its VCs still present, the new
+  // ones inserted where they cost least) instead of two fresh constructions.
+  bool warm_start_tour = false;
   // Tour mode: also on replans that keep the goal, order the goal's VC from the goal to give
   // SelectionResult::next_w (a small ATSP per replan; the planner asks for it only with fly_through).
   bool next_for_kept_goal = true;
