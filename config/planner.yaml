@@ -35,6 +35,7 @@ planner:
     w_direction: 1.5            # s/rad, [0, 10]: penalty for turning away from the current velocity (0.5 -> 1.5, forest 200 s seeds 1/2: coverage 21/17 % -> 32/31 %, 1.96/1.77 -> 2.10/2.03 m/s)
     hysteresis_ratio: 0.8       # [0.01, 1]: switch goal only when the new tour costs < ratio * keep cost
     follow_previous_tour: false # tour mode, goal reached / gone / abandoned: the same hysteresis keeps the previous tour's next VC (garage seed 1, 200 s: coverage 3.9 % off vs 2.2 % on; forest: no clean comparison; off)
+    warm_start_tour: false      # tour mode: the ATSP starts from the previous replan's tour (its VCs still present, new ones inserted where they cost least) instead of two fresh constructions
     goal_reached_dist_m: 0.6    # m, [0.01, 10]
     goal_reached_yaw_rad: 3.14159  # rad, [0.01, pi] (pi: any yaw, omnidirectional sensors)
     graph_attach_radius_m: 8.0  # m, [0.1, 1000]: query points connect to graph nodes within this
