@@ -65,8 +65,10 @@ std::vector<Sample> readTrajectory(const nlohmann::json& report, const std::stri
   return out;
 }
 
-const char* reason(const TargetStats& s, double r_good) {
-  if (s.visible > 0) return "visible";
+std::string reason(const TargetStats& s, double r_good, bool report_seen) {
+  if (s.visible > 0)
+    return report_seen ? "visible"
+                       : "visible in " + std::to_string(s.visible) + " replayed poses only (at the model's edge)";
   if (s.in_range == 0) return s.front_m <= 2.0 * r_good ? "never within r_good (in front within 2 r_good)" : "never within r_good";
   if (s.blocked > 0) return "in front within r_good, line of sight blocked";
   if (s.facing > 0) return "within r_good only beside or behind it (facing limit)";
@@ -197,7 +199,7 @@ int run(int argc, char** argv) {
                 seen ? (std::to_string(static_cast<int>(seen_s)) + "s").c_str() : "missed", pos,
                 s.first_visible_t >= 0.0 ? (std::to_string(static_cast<int>(s.first_visible_t)) + "s").c_str() : "-",
                 (std::to_string(s.closest_m).substr(0, 4) + " (" + std::to_string(static_cast<int>(s.closest_t)) + ")").c_str(),
-                front, counts, reason(s, oc.r_good_m), agree ? "" : "  [replay disagrees with the report]");
+                front, counts, reason(s, oc.r_good_m, seen).c_str(), agree ? "" : "  [replay disagrees with the report]");
     nlohmann::json t;
     t["tag_id"] = tg.tag_id;
     t["position_w"] = {tg.position_w.x(), tg.position_w.y(), tg.position_w.z()};
@@ -221,7 +223,7 @@ int run(int argc, char** argv) {
       t["blocked_nearest_t_s"] = s.blocked_nearest_t;
       t["blocked_nearest_in_front_m"] = s.blocked_gap_m;
     }
-    t["reason"] = reason(s, oc.r_good_m);
+    t["reason"] = reason(s, oc.r_good_m, seen);
     j["targets"].push_back(t);
   }
   j["replay_disagreements"] = mismatched;

@@ -17,6 +17,8 @@ void AtspConfig::validate() const {
     throw std::invalid_argument("AtspConfig.ils_iterations must be in [0, 100000]");
   if (ils_work_budget < 1 || ils_work_budget > 1000000000L)
     throw std::invalid_argument("AtspConfig.ils_work_budget must be in [1, 1e9]");
+  if (warm_ils_work_budget < 1 || warm_ils_work_budget > 1000000000L)
+    throw std::invalid_argument("AtspConfig.warm_ils_work_budget must be in [1, 1e9]");
   if (or_opt_max_len < 1 || or_opt_max_len > 10)
     throw std::invalid_argument("AtspConfig.or_opt_max_len must be in [1, 10]");
 }
@@ -293,7 +295,7 @@ AtspResult solveOpenAtsp(const Eigen::MatrixXd& cost, const AtspConfig& cfg, con
 
   // Iterated local search: segment-swap kick (the asymmetric double bridge), local search,
   // accept when not worse.
-  const long budget_iters = cfg.ils_work_budget / std::max(1, n);
+  const long budget_iters = (warm.empty() ? cfg.ils_work_budget : cfg.warm_ils_work_budget) / std::max(1, n);
   const int iters = static_cast<int>(std::min<long>(cfg.ils_iterations, std::max<long>(1, budget_iters)));
   std::mt19937_64 rng(cfg.seed);
   std::vector<int> cur = best;

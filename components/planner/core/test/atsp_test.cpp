@@ -159,11 +159,11 @@ TEST(Atsp, WarmStartRejectsBadNodes) {
 }
 
 // A replan sequence: 200 points, each step the start moves and 4 points go, 4 new ones come.
-// Warm-started from the previous step's tour (its surviving points in order), the tours are
-// valid, no dearer than the cold solver's with the same budget and found with fewer local-search
-// moves (the search goes on where the last one stopped). The instance is seeded, so the figures
-// are fixed (warm 91957 vs cold 92247, 2375 vs 2924 moves); ignoring `warm` makes the two
-// sequences equal and the test fail.
+// Warm-started from the previous step's tour (its surviving points in order) with the warm
+// budget (a third of the cold one), the tours are valid, their sum is cheaper than the cold
+// solver's and they take fewer local-search moves (the search goes on where the last one
+// stopped). Seeded, so the figures are fixed: cost 92098 vs 92247, 790 vs 2924 moves (with the
+// cold budget: 91957, 2375 moves). Ignoring `warm` makes the two solves equal and the test fail.
 TEST(Atsp, WarmStartFromThePreviousTourBeatsAColdStartOverReplans) {
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> u(0.0, 100.0);

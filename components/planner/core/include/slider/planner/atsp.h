@@ -17,6 +17,10 @@ struct AtspConfig {
   int ils_iterations = 300;
   // Upper bound on ils_iterations * n (work budget for big instances). Range [1, 1e9].
   long ils_work_budget = 3000;
+  // The same bound when a warm start is given: the search goes on from the previous tour, so a
+  // replan needs fewer kicks (a 200-point replan sequence: a third of the cold budget gives a
+  // cheaper tour sum in a third of the time; test Atsp.WarmStart...). Range [1, 1e9].
+  long warm_ils_work_budget = 1000;
   // Longest segment moved by Or-opt. Range [1, 10].
   int or_opt_max_len = 3;
   // Seed of the deterministic RNG used by the kicks.
