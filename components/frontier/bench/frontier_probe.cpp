@@ -31,6 +31,7 @@
 #include "slider/frontier/sensor_model.h"
 #include "slider/map/grid_replica.h"
 #include "slider/sim/world.h"
+#include "slider/core/tool_main.h"
 
 using namespace slider;
 using core::Vec3;
@@ -261,11 +262,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "frontier_probe: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return slider::core::runTool("frontier_probe", argc, argv, run); }

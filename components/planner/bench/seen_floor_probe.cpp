@@ -21,6 +21,7 @@
 #include "flight_replay.h"
 #include "slider/core/seen_floor.h"
 #include "slider/sim/world.h"
+#include "slider/core/tool_main.h"
 
 using namespace slider;
 
@@ -140,11 +141,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "seen_floor_probe: error: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return slider::core::runTool("seen_floor_probe", argc, argv, run); }

@@ -21,6 +21,7 @@
 #include "sim_config_reader.h"
 #include "slider/node/config.h"
 #include "slider/sim/simulator.h"
+#include "slider/core/tool_main.h"
 
 using namespace slider;
 using core::Vec3;
@@ -236,11 +237,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "target_probe: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return slider::core::runTool("target_probe", argc, argv, run); }
