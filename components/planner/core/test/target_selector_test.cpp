@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <unordered_map>
@@ -219,6 +220,50 @@ TEST(TargetSelector, FollowsThePreviousTourWhenTheGoalIsGone) {
   const auto fresh = run(false);
   EXPECT_EQ(fresh.goal.frontier_id, 30u);
   EXPECT_FALSE(fresh.stats.followed_tour);
+}
+
+// 80 VCs scattered over 60 x 60 m (beyond Held-Karp), the robot flying along its tours and
+// every 5th replan one VC seen and one new: with warm_start_tour each replan's tour holds every
+// VC once (but the reached ones), and its tours cost no more in sum than fresh ones (seeded: the figures are fixed; a
+// selector that ignored the option would give equal sums and fail).
+TEST(TargetSelector, WarmStartedToursStayValidAndNoDearer) {
+  auto run = [](bool warm) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-30.0, 30.0);
+    core::ViewpointClusterSet set;
+    std::uint32_t next_id = 1;
+    for (int k = 0; k < 80; ++k, ++next_id) set.clusters.push_back(vc(next_id, {{Vec3(u(rng), u(rng), 1), 0.0}}, 100 * next_id));
+    TargetSelectorConfig cfg;
+    cfg.warm_start_tour = warm;
+    TargetSelector sel(cfg);
+    Vec3 robot(0, 0, 1);
+    double sum = 0.0;
+    int reached = 0;
+    for (int step = 0; step < 40; ++step) {
+      const auto r = sel.select(robot, Vec3::Zero(), 0.0, set, EuclidPaths{});
+      EXPECT_TRUE(r.has_goal);
+      // Every VC once, but for those whose goal was reached (skipped while their cluster persists).
+      reached += r.stats.previous_reached;
+      std::vector<std::uint32_t> ids = r.tour;
+      std::sort(ids.begin(), ids.end());
+      EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end()) << "step " << step;
+      for (const auto id : ids)
+        EXPECT_TRUE(std::any_of(set.clusters.begin(), set.clusters.end(), [&](const auto& c) { return c.id == id; }));
+      EXPECT_GE(ids.size() + static_cast<std::size_t>(reached), set.clusters.size()) << "step " << step;
+      sum += r.stats.new_cost_s;
+      robot += 0.5 * (r.goal.position_w - robot);
+      if (step % 5 == 4) {
+        set.clusters.erase(set.clusters.begin() + static_cast<std::ptrdiff_t>(rng() % set.clusters.size()));
+        set.clusters.push_back(vc(next_id, {{Vec3(u(rng), u(rng), 1), 0.0}}, 100 * next_id));
+        ++next_id;
+      }
+    }
+    return sum;
+  };
+  const double cold = run(false), warm = run(true);
+  std::printf("tour cost sum over the replans: warm %.2f s, cold %.2f s\n", warm, cold);
+  EXPECT_LE(warm, cold);
+  EXPECT_NE(warm, cold);
 }
 
 TEST(TargetSelector, DirectionPenaltyPrefersStraightAhead) {
