@@ -101,6 +101,23 @@ void TopoGraphPaths::setGraph(const core::TopoGraph& graph) {
   adj_ = std::move(next);
   live_ = std::move(live);
   live_nodes_ = static_cast<std::size_t>(std::count(live_.begin(), live_.end(), char{1}));
+  buckets_.clear();
+  for (std::size_t i = 0; i < pos_.size(); ++i)
+    if (live_[i]) {
+      const Eigen::Vector3i b = bucketOf(pos_[i]);
+      buckets_[bucketKey(b.x(), b.y(), b.z())].push_back(static_cast<int>(i));
+    }
+}
+
+std::int64_t TopoGraphPaths::bucketKey(int x, int y, int z) {
+  constexpr std::int64_t kMask = (std::int64_t{1} << 21) - 1, kOffset = std::int64_t{1} << 20;
+  return (((x + kOffset) & kMask) << 42) | (((y + kOffset) & kMask) << 21) | ((z + kOffset) & kMask);
+}
+
+Eigen::Vector3i TopoGraphPaths::bucketOf(const Vec3& p) const {
+  const Vec3 c = (p / cfg_.attach_radius_m).array().floor();
+  const double lim = 1 << 19;  // far beyond any map; keeps the key's fields apart
+  return c.cwiseMax(-lim).cwiseMin(lim).cast<int>();
 }
 
 TopoGraphPaths::GraphChange TopoGraphPaths::diff(const Adjacency& next, const std::vector<char>& live) const {
@@ -194,21 +211,38 @@ bool TopoGraphPaths::visible(const Vec3& a, const Vec3& b) const {
 
 std::vector<TopoGraphPaths::Attach> TopoGraphPaths::attach(const Vec3& p) const {
   std::vector<Attach> near;
-  Attach nearest{-1, std::numeric_limits<double>::infinity()};
   const double r2 = cfg_.attach_radius_m * cfg_.attach_radius_m;
-  for (std::size_t i = 0; i < pos_.size(); ++i) {
-    if (!live_[i]) continue;
-    const double d2 = (pos_[i] - p).squaredNorm();
-    if (d2 <= r2) near.push_back({static_cast<int>(i), std::sqrt(d2)});
-    if (d2 < nearest.cost * nearest.cost) nearest = {static_cast<int>(i), std::sqrt(d2)};
-  }
+  // Every node within the radius lies in the 27 cubes around p's.
+  const Eigen::Vector3i b = bucketOf(p);
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const auto it = buckets_.find(bucketKey(b.x() + dx, b.y() + dy, b.z() + dz));
+        if (it == buckets_.end()) continue;
+        for (const int i : it->second) {
+          const double d2 = (pos_[static_cast<std::size_t>(i)] - p).squaredNorm();
+          if (d2 <= r2) near.push_back({i, std::sqrt(d2)});
+        }
+      }
   std::sort(near.begin(), near.end(), [](const Attach& x, const Attach& y) { return x.cost < y.cost || (x.cost == y.cost && x.node < y.node); });
+  // Without a visible node in range: the nearest node, optimistic (within the radius the first
+  // of `near`, else the nearest of all).
+  Attach nearest{-1, std::numeric_limits<double>::infinity()};
+  if (!near.empty()) {
+    nearest = near.front();
+  } else {
+    for (std::size_t i = 0; i < pos_.size(); ++i) {
+      if (!live_[i]) continue;
+      const double d = (pos_[i] - p).norm();
+      if (d < nearest.cost) nearest = {static_cast<int>(i), d};
+    }
+  }
   std::vector<Attach> out;
   for (const auto& a : near) {
     if (static_cast<int>(out.size()) >= cfg_.max_attachments) break;
     if (visible(p, pos_[static_cast<std::size_t>(a.node)])) out.push_back(a);
   }
-  if (out.empty() && nearest.node >= 0) out.push_back(nearest);  // nearest node, optimistic
+  if (out.empty() && nearest.node >= 0) out.push_back(nearest);
   return out;
 }
 
@@ -250,6 +284,7 @@ std::uint64_t TopoGraphPaths::memoryBytes() const {
   std::uint64_t b = pos_.capacity() * sizeof(Vec3) + live_.capacity() + slot_of_.size() * 32;
   for (const auto& a : adj_) b += sizeof(a) + a.capacity() * sizeof(a[0]);
   for (const auto& r : rows_) b += sizeof(r) + r.dist.capacity() * sizeof(double) + r.src.capacity() * sizeof(Attach);
+  for (const auto& [key, nodes] : buckets_) b += sizeof(key) + sizeof(nodes) + 16 + nodes.capacity() * sizeof(int);
   return b;
 }
 
@@ -327,9 +362,17 @@ Eigen::MatrixXd TopoGraphPaths::pathLengths(const std::vector<Vec3>& points_w) c
 std::vector<double> TopoGraphPaths::lengthsFrom(const Vec3& from_w, const std::vector<Vec3>& to_w) const {
   if (!core::allFinite(from_w)) throw std::invalid_argument("TopoGraphPaths::lengthsFrom: non-finite start");
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> dist;
+  std::vector<double> own;
+  const std::vector<double>* dist = &own;
   const bool graph = live_nodes_ > 0;
-  if (graph) dijkstra(attach(from_w), dist, nullptr);
+  if (graph) {
+    // A kept row from the same attachments holds exactly this Dijkstra (pathLengths keeps the
+    // robot's: the selection asks for it again to order the first cluster's viewpoints).
+    const std::vector<Attach> src = attach(from_w);
+    const auto row = std::find_if(rows_.begin(), rows_.end(), [&](const Row& r) { return r.src == src; });
+    if (row != rows_.end()) dist = &row->dist;
+    else dijkstra(src, own, nullptr);
+  }
   std::vector<double> out;
   out.reserve(to_w.size());
   for (const auto& t : to_w) {
@@ -338,7 +381,7 @@ std::vector<double> TopoGraphPaths::lengthsFrom(const Vec3& from_w, const std::v
     const double direct = (t - from_w).norm();
     if (direct <= cfg_.attach_radius_m && visible(from_w, t)) best = direct;
     if (graph)
-      for (const auto& a : attach(t)) best = std::min(best, dist[static_cast<std::size_t>(a.node)] + a.cost);
+      for (const auto& a : attach(t)) best = std::min(best, (*dist)[static_cast<std::size_t>(a.node)] + a.cost);
     out.push_back(best);
   }
   return out;

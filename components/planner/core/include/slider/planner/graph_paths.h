@@ -136,6 +136,11 @@ class TopoGraphPaths final : public GraphPathProvider {
   std::vector<Vec3> pos_;
   std::vector<char> live_;
   std::size_t live_nodes_ = 0;
+  // The live nodes by cube of attach_radius_m (rebuilt by setGraph): attach() looks at the 27
+  // cubes around a point instead of every node.
+  static std::int64_t bucketKey(int x, int y, int z);
+  [[nodiscard]] Eigen::Vector3i bucketOf(const Vec3& p) const;
+  std::unordered_map<std::int64_t, std::vector<int>> buckets_;
   Adjacency adj_;
   mutable std::vector<Row> rows_;
   mutable PathRowStats row_stats_;
