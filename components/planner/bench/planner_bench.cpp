@@ -391,7 +391,8 @@ nlohmann::json benchClosedLoop(const std::string& world_name, std::uint64_t seed
   return out;
 }
 
-nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bool seen_floor, PlannerConfig pcfg) {
+nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bool seen_floor, PlannerConfig pcfg,
+                             const TopoGraphPathsConfig& paths_cfg) {
   const auto files = bench::FlightFiles::fromDir(dir);
   const viewpoint::DeltaRecording rec = viewpoint::loadRecording(files.clusters);
   bench::MapOdomFeed feed(files.map_odom);
@@ -403,7 +404,6 @@ nlohmann::json benchRecorded(const std::string& dir, std::size_t max_replans, bo
   pcfg.selector.v_max = pcfg.local.v_max;  // as the planner node does
   pcfg.selector.yaw_rate_max = pcfg.local.yaw_rate_max;
   Planner planner(pcfg);
-  TopoGraphPathsConfig paths_cfg;
   core::TopoGraph graph;
   TopoGraphPaths paths(graph, &grid, paths_cfg);
   core::ViewpointClusterSet set;
@@ -596,15 +596,14 @@ constexpr const char* kUsage =
 
 // The planner YAML as the node reads it: the file's planner section, then the --set overrides
 // (every override key must be one read here): limits and local into `local`, and with `planner`
-// its fly_through, mode and selection section.
+// its fly_through, mode and selection section (the graph attachment radius into `paths`).
 void readConfig(const std::string& file, const std::vector<std::string>& overrides, LocalPlannerConfig& local,
-                PlannerConfig* planner) {
+                PlannerConfig* planner, TopoGraphPathsConfig* paths) {
   auto read = [&](const config::Section& sec) {
     readLocalConfig(sec, local);
-    if (planner != nullptr) {
+    if (planner != nullptr && paths != nullptr) {
       sec.get("fly_through", planner->fly_through);
-      TopoGraphPathsConfig paths;  // the replay attaches with the defaults (its own graph paths)
-      readSelectionConfig(sec, local, planner->selector, paths);
+      readSelectionConfig(sec, local, planner->selector, *paths);
     }
   };
   if (!file.empty()) read(config::Config::load(file).section("planner"));
@@ -655,7 +654,7 @@ int main(int argc, char** argv) {
       // The local planner's configuration as the node reads it: the file's planner.limits and
       // planner.local, then the --set overrides (every override key must be one it reads).
       LocalPlannerConfig lcfg;
-      readConfig(config_file, overrides, lcfg, nullptr);
+      readConfig(config_file, overrides, lcfg, nullptr, nullptr);
       j["benchmark"] = "planner_closed_loop";
       j["config_file"] = config_file;
       j["overrides"] = overrides;
@@ -667,10 +666,11 @@ int main(int argc, char** argv) {
       j["paper_sel_s"] = {{"forest", 0.014}, {"garage", 0.010}, {"campus", 0.009}};
       const auto files = bench::FlightFiles::fromDir(replay);
       PlannerConfig pcfg;
-      readConfig(config_file, overrides, pcfg.local, &pcfg);
+      TopoGraphPathsConfig paths_cfg;
+      readConfig(config_file, overrides, pcfg.local, &pcfg, &paths_cfg);
       j["config_file"] = config_file;
       j["overrides"] = overrides;
-      j["worlds"][files.world] = benchRecorded(replay, max_replans, seen_floor, pcfg);
+      j["worlds"][files.world] = benchRecorded(replay, max_replans, seen_floor, pcfg, paths_cfg);
       j["worlds"][files.world]["seen_floor"] = seen_floor;
     } else {
       j["atsp"] = benchAtsp();
