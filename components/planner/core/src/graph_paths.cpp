@@ -318,6 +318,10 @@ GraphPath TopoGraphPaths::shortestPath(const Vec3& from_w, const Vec3& to_w) con
   return out;
 }
 
+std::vector<TopoGraphPaths::Row>::iterator TopoGraphPaths::findRow(const std::vector<Attach>& src) const {
+  return std::find_if(rows_.begin(), rows_.end(), [&](const Row& r) { return r.src == src; });
+}
+
 Eigen::MatrixXd TopoGraphPaths::pathLengths(const std::vector<Vec3>& points_w) const {
   const auto n = points_w.size();
   const double inf = std::numeric_limits<double>::infinity();
@@ -333,7 +337,7 @@ Eigen::MatrixXd TopoGraphPaths::pathLengths(const std::vector<Vec3>& points_w) c
     L(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) = 0.0;
     const std::vector<double>* dist = nullptr;
     if (graph) {
-      auto row = std::find_if(rows_.begin(), rows_.end(), [&](const Row& r) { return r.src == att[i]; });
+      auto row = findRow(att[i]);
       if (row != rows_.end()) {
         ++row_stats_.reused;
       } else {
@@ -369,7 +373,7 @@ std::vector<double> TopoGraphPaths::lengthsFrom(const Vec3& from_w, const std::v
     // A kept row from the same attachments holds exactly this Dijkstra (pathLengths keeps the
     // robot's: the selection asks for it again to order the first cluster's viewpoints).
     const std::vector<Attach> src = attach(from_w);
-    const auto row = std::find_if(rows_.begin(), rows_.end(), [&](const Row& r) { return r.src == src; });
+    const auto row = findRow(src);
     if (row != rows_.end()) dist = &row->dist;
     else dijkstra(src, own, nullptr);
   }

@@ -110,6 +110,8 @@ class TopoGraphPaths final : public GraphPathProvider {
   };
   using Adjacency = std::vector<std::vector<std::pair<int, double>>>;
   std::vector<Attach> attach(const Vec3& p) const;
+  // The kept row from exactly these attachments, or rows_.end().
+  std::vector<Row>::iterator findRow(const std::vector<Attach>& src) const;
   bool visible(const Vec3& a, const Vec3& b) const;
   // Dijkstra from the attachments of p: distance to every node, predecessor array.
   void dijkstra(const std::vector<Attach>& src, std::vector<double>& dist, std::vector<int>* pred) const;
