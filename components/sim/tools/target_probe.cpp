@@ -36,9 +36,6 @@ struct Sample {
   Vec3 p = Vec3::Zero();
 };
 
-// The first test of the geometric model a pose fails for a target (the model's own order).
-enum class Verdict { kRange, kFov, kFacing, kBlocked, kVisible };
-
 struct TargetStats {
   double closest_m = 1e18, closest_t = 0.0;
   double front_m = 1e18, front_t = 0.0;     // closest pose in the FoV and the facing limit (any range)
@@ -130,39 +127,33 @@ int run(int argc, char** argv) {
                                " m from the config's: not the run's config (seeds? --set sim.world.seed=S --set sim.targets.seed=S+6)");
   }
 
-  const double cos_limit = std::cos(oc.max_view_angle_deg * M_PI / 180.0);
   std::vector<TargetStats> stats(targets.size());
   for (std::size_t k = 0; k < targets.size(); ++k) {
     const sim::Target& tg = targets[k];
     TargetStats& s = stats[k];
-    const Vec3 n = tg.normal_w.normalized();
     for (const Sample& smp : traj) {
       const core::Pose cam = core::Pose::fromYaw(smp.p, 0.0);  // yaw-only body, camera at its centre
-      const Vec3 d = tg.position_w - cam.position;
-      const double dist = d.norm();
+      const double dist = (tg.position_w - cam.position).norm();
       if (dist < s.closest_m) s.closest_m = dist, s.closest_t = smp.t;
-      const double el = std::asin(std::clamp(d.z() / std::max(dist, 1e-9), -1.0, 1.0)) * 180.0 / M_PI;
-      const bool fov_ok = el >= oc.vfov_min_deg && el <= oc.vfov_max_deg;
-      const bool facing_ok = n.dot(-d / std::max(dist, 1e-9)) >= cos_limit;
-      if (fov_ok && facing_ok && dist < s.front_m) {
-        s.front_m = dist, s.front_t = smp.t;
-        const double r = world.raycastDistance(cam.position, d / dist, dist);
-        s.front_block_m = (r < 0.0 || r >= dist - 2.0 * world.resolution()) ? -1.0 : dist - r;
-      }
+      if (dist > oc.r_good_m && dist >= s.front_m) continue;  // neither counted nor a closer front pose
+      // The model's own tests, at any range: within r_good it is the simulator's verdict.
+      const sim::TargetView v = sim::viewTarget(world, oc, cam, tg.position_w, tg.normal_w, /*check_range=*/false);
+      const bool in_front = v.result == sim::ViewTest::kVisible || v.result == sim::ViewTest::kBlocked;
+      if (in_front && dist < s.front_m) s.front_m = dist, s.front_t = smp.t, s.front_block_m = v.blocked_in_front_m;
       if (dist > oc.r_good_m) continue;
       ++s.in_range;
-      const bool visible = sim::targetVisible(world, oc, cam, tg.position_w, tg.normal_w);
-      if (visible) {
-        ++s.visible;
-        if (s.first_visible_t < 0.0) s.first_visible_t = smp.t;
-      } else if (!fov_ok) ++s.fov;
-      else if (!facing_ok) ++s.facing;
-      else {
-        ++s.blocked;
-        if (dist < s.blocked_nearest_m) {
-          s.blocked_nearest_m = dist, s.blocked_nearest_t = smp.t;
-          s.blocked_gap_m = dist - world.raycastDistance(cam.position, d / dist, dist);
-        }
+      switch (v.result) {
+        case sim::ViewTest::kVisible:
+          ++s.visible;
+          if (s.first_visible_t < 0.0) s.first_visible_t = smp.t;
+          break;
+        case sim::ViewTest::kFov: ++s.fov; break;
+        case sim::ViewTest::kFacing: ++s.facing; break;
+        case sim::ViewTest::kBlocked:
+          ++s.blocked;
+          if (dist < s.blocked_nearest_m) s.blocked_nearest_m = dist, s.blocked_nearest_t = smp.t, s.blocked_gap_m = v.blocked_in_front_m;
+          break;
+        case sim::ViewTest::kRange: break;  // only at the camera's own position
       }
     }
   }

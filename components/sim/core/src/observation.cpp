@@ -24,16 +24,31 @@ bool inFov(const ObservationConfig& cfg, const core::Pose& camera_w, const Vec3&
 }
 }  // namespace
 
-bool targetVisible(const VoxelWorld& world, const ObservationConfig& cfg, const core::Pose& camera_w, const Vec3& p_w,
-                   const Vec3& n_w) {
+TargetView viewTarget(const VoxelWorld& world, const ObservationConfig& cfg, const core::Pose& camera_w, const Vec3& p_w,
+                      const Vec3& n_w, bool check_range) {
+  TargetView v;
   const Vec3 d = p_w - camera_w.position;
   const double dist = d.norm();
-  if (!(dist > 1e-6) || dist > cfg.r_good_m) return false;
-  if (!inFov(cfg, camera_w, d, dist)) return false;
+  v.distance_m = dist;
+  if (!(dist > 1e-6) || (check_range && dist > cfg.r_good_m)) return v;
+  v.result = ViewTest::kFov;
+  if (!inFov(cfg, camera_w, d, dist)) return v;
+  v.result = ViewTest::kFacing;
   const double cos_limit = std::cos(cfg.max_view_angle_deg * M_PI / 180.0);
-  if (n_w.normalized().dot(-d / dist) < cos_limit) return false;
+  if (n_w.normalized().dot(-d / dist) < cos_limit) return v;
   const double r = world.raycastDistance(camera_w.position, d / dist, dist);
-  return r < 0.0 || r >= dist - 2.0 * world.resolution();
+  if (r < 0.0 || r >= dist - 2.0 * world.resolution()) {
+    v.result = ViewTest::kVisible;
+  } else {
+    v.result = ViewTest::kBlocked;
+    v.blocked_in_front_m = dist - r;
+  }
+  return v;
+}
+
+bool targetVisible(const VoxelWorld& world, const ObservationConfig& cfg, const core::Pose& camera_w, const Vec3& p_w,
+                   const Vec3& n_w) {
+  return viewTarget(world, cfg, camera_w, p_w, n_w).result == ViewTest::kVisible;
 }
 
 CoverageTracker::CoverageTracker(const World& world, const ObservationConfig& cfg) : cfg_(cfg) {

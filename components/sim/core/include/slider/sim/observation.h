@@ -26,8 +26,19 @@ struct ObservationConfig {
   void validate() const;
 };
 
-// True when a target at (p, n) is seen from camera position cam_w with body yaw-only
-// orientation body_w (FoV test in the body frame) under cfg, with line of sight in world.
+// The model's tests in their order; a view stops at the first it fails.
+enum class ViewTest { kRange, kFov, kFacing, kBlocked, kVisible };
+struct TargetView {
+  ViewTest result = ViewTest::kRange;  // the first test failed, or kVisible
+  double distance_m = 0.0;             // camera to target
+  double blocked_in_front_m = -1.0;    // kBlocked: how far in front of the target the line met a voxel
+};
+// The view of a target at (p, n) from a camera with body yaw-only orientation (FoV test in the
+// body frame) under cfg: within r_good (unless check_range is false), inside the vertical FoV,
+// facing the camera, line of sight in world (the line is cast only when the others pass).
+TargetView viewTarget(const VoxelWorld& world, const ObservationConfig& cfg, const core::Pose& camera_w, const Vec3& p_w,
+                      const Vec3& n_w, bool check_range = true);
+// True when the target is seen: viewTarget(...).result == kVisible.
 bool targetVisible(const VoxelWorld& world, const ObservationConfig& cfg, const core::Pose& camera_w, const Vec3& p_w,
                    const Vec3& n_w);
 
