@@ -166,9 +166,10 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
       C(i, j) = transition(length(L, i, j, pts[ui], pts[uj]), yaws[ui], yaws[uj]);
       if (i == 0) C(i, j) += robotPenalty(robot_w, velocity_w, pts[uj]);
     }
-  std::unordered_map<std::uint32_t, int> index_of_id;  // VC id -> index into pts (1..nv)
-  for (Eigen::Index j = 1; j <= nv; ++j)
-    index_of_id.emplace(vcs.clusters[vc_order[static_cast<std::size_t>(j - 1)]].id, static_cast<int>(j));
+  std::unordered_map<std::uint32_t, int> index_of_id;  // VC id -> index into pts (1..nv), for the previous tour
+  if (cfg_.warm_start_tour || cfg_.follow_previous_tour)
+    for (Eigen::Index j = 1; j <= nv; ++j)
+      index_of_id.emplace(vcs.clusters[vc_order[static_cast<std::size_t>(j - 1)]].id, static_cast<int>(j));
   std::vector<int> warm;  // the previous tour's VCs still present, in its order
   if (cfg_.warm_start_tour)
     for (const std::uint32_t id : previous_tour_)
