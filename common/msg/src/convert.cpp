@@ -568,7 +568,7 @@ void toIdl(const core::ComponentStats& in, slider_diag_ComponentStats& out, Aren
   auto* s = allocSeq(out.stages, in.stages.size(), arena);
   for (std::size_t i = 0; i < in.stages.size(); ++i) {
     const auto& t = in.stages[i];
-    s[i] = {cstr(t.name), t.count, t.mean_ms, t.p50_ms, t.p95_ms, t.max_ms, t.last_ms};
+    s[i] = {cstr(t.name), t.count, t.mean_ms, t.p50_ms, t.p95_ms, t.max_ms, t.last_ms, t.cpu_mean_ms};
   }
   auto named = [&](dds_sequence_slider_diag_NamedValue& seq, const std::vector<core::NamedValue>& v) {
     auto* b = allocSeq(seq, v.size(), arena);
@@ -594,9 +594,10 @@ std::string fromIdl(const slider_diag_ComponentStats& in, core::ComponentStats& 
   out.stages.resize(in.stages._length);
   for (std::uint32_t i = 0; i < in.stages._length; ++i) {
     const auto& t = in.stages._buffer[i];
-    if (!finite(t.mean_ms) || !finite(t.p50_ms) || !finite(t.p95_ms) || !finite(t.max_ms) || !finite(t.last_ms))
+    if (!finite(t.mean_ms) || !finite(t.p50_ms) || !finite(t.p95_ms) || !finite(t.max_ms) || !finite(t.last_ms) ||
+        !finite(t.cpu_mean_ms))
       return "stages[" + std::to_string(i) + "]: non-finite value";
-    out.stages[i] = {str(t.name), t.count, t.mean_ms, t.p50_ms, t.p95_ms, t.max_ms, t.last_ms};
+    out.stages[i] = {str(t.name), t.count, t.mean_ms, t.p50_ms, t.p95_ms, t.max_ms, t.last_ms, t.cpu_mean_ms};
   }
   auto named = [](const dds_sequence_slider_diag_NamedValue& seq, std::vector<core::NamedValue>& v) {
     v.resize(seq._length);

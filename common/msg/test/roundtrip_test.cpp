@@ -149,7 +149,7 @@ TEST(MsgRoundTrip, TargetsMissionTruthDiag) {
   core::ComponentStats cs;
   cs.component = "frontier"; cs.host = "drone"; cs.pid = 1234; cs.state = core::ComponentState::kRunning;
   cs.cpu_percent = 12.5; cs.rss_bytes = 1 << 20;
-  cs.stages.push_back({"frontier.detect", 10, 1, 2, 3, 4, 5});
+  cs.stages.push_back({"frontier.detect", 10, 1, 2, 3, 4, 5, 0.75});
   cs.memory_bytes.push_back({"frontier.m_obs", 4096});
   cs.counters.push_back({"dropped.lidar/points", 2});
   EXPECT_EQ((roundTrip<core::ComponentStats, slider_diag_ComponentStats>(cs)), cs);
@@ -199,6 +199,14 @@ TEST(MsgValidation, NaNInsideNestedSequenceIsRejected) {
   toIdl(t, idl, arena);
   core::Trajectory out;
   EXPECT_NE(fromIdl(idl, out).find("pieces[0]"), std::string::npos);
+
+  core::ComponentStats cs;
+  cs.component = "planner";
+  cs.stages.push_back({"planner.select", 3, 1, 1, 1, 1, 1, std::nan("")});
+  slider_diag_ComponentStats si{};
+  toIdl(cs, si, arena);
+  core::ComponentStats sout;
+  EXPECT_NE(fromIdl(si, sout).find("stages[0]"), std::string::npos) << "a NaN stage CPU time is rejected";
 }
 
 TEST(MsgValidation, BadEnumAndEvenWindowRejected) {

@@ -42,6 +42,12 @@ double processCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
 Stats::Stats(std::string component) : component_(std::move(component)) {
   char host[256] = {};
   gethostname(host, sizeof(host) - 1);
@@ -49,11 +55,12 @@ Stats::Stats(std::string component) : component_(std::move(component)) {
   last_cpu_s_ = processCpuSeconds();
 }
 
-void Stats::record(const std::string& stage, double ms) {
+void Stats::record(const std::string& stage, double ms, double cpu_ms) {
   std::lock_guard lock(mutex_);
   Stage& s = stages_[stage];
   ++s.count;
   s.sum += ms;
+  s.cpu_sum += cpu_ms;
   s.max = std::max(s.max, ms);
   s.last = ms;
   if (s.samples.size() < kMaxSamples) {
@@ -113,6 +120,7 @@ core::ComponentStats Stats::snapshot(std::int64_t stamp_ns) {
     t.p95_ms = percentile(s.samples, 0.95);
     t.max_ms = s.max;
     t.last_ms = s.last;
+    t.cpu_mean_ms = s.count ? s.cpu_sum / static_cast<double>(s.count) : 0.0;
     out.stages.push_back(std::move(t));
   }
   // The largest value since the previous sample: the peak over the samples is the peak of

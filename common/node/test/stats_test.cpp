@@ -9,7 +9,7 @@ namespace {
 
 TEST(Stats, PercentilesAndMeanOverAllSamples) {
   Stats s("test");
-  for (int i = 1; i <= 100; ++i) s.record("stage", i);
+  for (int i = 1; i <= 100; ++i) s.record("stage", i, 0.5 * i);
   auto snap = s.snapshot(5);
   ASSERT_EQ(snap.stages.size(), 1u);
   const auto& t = snap.stages[0];
@@ -20,6 +20,7 @@ TEST(Stats, PercentilesAndMeanOverAllSamples) {
   EXPECT_NEAR(t.p95_ms, 95, 1.0);
   EXPECT_EQ(t.max_ms, 100);
   EXPECT_EQ(t.last_ms, 100);
+  EXPECT_DOUBLE_EQ(t.cpu_mean_ms, 25.25);
   EXPECT_EQ(snap.stamp_ns, 5);
 }
 
@@ -53,13 +54,28 @@ TEST(Stats, BytesCountersAndProcessFigures) {
   EXPECT_GT(snap.pid, 0);
 }
 
-TEST(Stats, ScopeTimerRecords) {
+TEST(Stats, ScopeTimesWallAndThreadCpu) {
   Stats s("x");
-  { auto t = s.time("scoped"); volatile double a = 0; for (int i = 0; i < 1000; ++i) a = a + i; }
+  {
+    auto t = s.time("busy");   // 30 ms of CPU in a busy loop
+    volatile double a = 0;
+    for (const double c0 = threadCpuMs(); threadCpuMs() - c0 < 30.0;) a = a + 1;
+  }
+  {
+    auto t = s.time("sleeping");   // 50 ms of wall time, next to no CPU
+    timespec ts{0, 50'000'000};
+    nanosleep(&ts, nullptr);
+  }
   auto snap = s.snapshot(0);
-  ASSERT_EQ(snap.stages.size(), 1u);
-  EXPECT_EQ(snap.stages[0].count, 1u);
-  EXPECT_GE(snap.stages[0].last_ms, 0.0);
+  ASSERT_EQ(snap.stages.size(), 2u);
+  const auto& busy = snap.stages[0];
+  const auto& sleeping = snap.stages[1];
+  EXPECT_EQ(busy.name, "busy");
+  EXPECT_EQ(busy.count, 1u);
+  EXPECT_GE(busy.cpu_mean_ms, 30.0);
+  EXPECT_GE(busy.last_ms, busy.cpu_mean_ms * 0.999) << "wall time holds the CPU time";
+  EXPECT_GE(sleeping.last_ms, 50.0);
+  EXPECT_LT(sleeping.cpu_mean_ms, 10.0) << "a sleep is wall time, not CPU time";
 }
 
 }  // namespace

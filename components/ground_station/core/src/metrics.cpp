@@ -122,7 +122,8 @@ void MetricsAccumulator::onStats(const core::ComponentStats& st) {
   const double t = core::toSec(st.stamp_ns);
   for (const auto& stage : st.stages) {
     if (!std::isfinite(stage.mean_ms) || !std::isfinite(stage.p50_ms) || !std::isfinite(stage.p95_ms) ||
-        !std::isfinite(stage.max_ms) || !std::isfinite(stage.last_ms) || stage.name.empty()) {
+        !std::isfinite(stage.max_ms) || !std::isfinite(stage.last_ms) || !std::isfinite(stage.cpu_mean_ms) ||
+        stage.name.empty()) {
       ++in_.stats_non_finite;
       continue;
     }
@@ -136,20 +137,26 @@ void MetricsAccumulator::onStats(const core::ComponentStats& st) {
     if (stage.count < a.cur_count) {   // the component restarted: fold the old totals
       a.base_count += a.cur_count;
       a.base_total_ms += static_cast<double>(a.cur_count) * a.cur_mean_ms;
+      a.base_total_cpu_ms += static_cast<double>(a.cur_count) * a.cur_cpu_mean_ms;
       a.cur_count = 0;
       ++a.s.restarts;
     }
     if (stage.count > a.cur_count) push(a.s.samples_ms, stage.last_ms);
     a.cur_count = stage.count;
     a.cur_mean_ms = stage.mean_ms;
+    a.cur_cpu_mean_ms = stage.cpu_mean_ms;
     a.s.count = a.base_count + a.cur_count;
-    a.s.mean_ms = a.s.count > 0
-                      ? (a.base_total_ms + static_cast<double>(a.cur_count) * a.cur_mean_ms) / static_cast<double>(a.s.count)
-                      : kNaN;
+    const auto runMean = [&](double base_total, double cur_mean) {
+      return a.s.count > 0 ? (base_total + static_cast<double>(a.cur_count) * cur_mean) / static_cast<double>(a.s.count)
+                           : kNaN;
+    };
+    a.s.mean_ms = runMean(a.base_total_ms, a.cur_mean_ms);
+    a.s.cpu_mean_ms = runMean(a.base_total_cpu_ms, a.cur_cpu_mean_ms);
     a.s.p50_ms = stage.p50_ms;
     a.s.p95_ms = stage.p95_ms;
     a.s.max_ms = std::isnan(a.s.max_ms) ? stage.max_ms : std::max(a.s.max_ms, stage.max_ms);
-    push(a.s.series, StageSeriesPoint{t, a.s.count, a.s.mean_ms, stage.p50_ms, stage.p95_ms, stage.max_ms, stage.last_ms});
+    push(a.s.series, StageSeriesPoint{t, a.s.count, a.s.mean_ms, stage.p50_ms, stage.p95_ms, stage.max_ms, stage.last_ms,
+                                      a.s.cpu_mean_ms});
   }
   for (const auto& m : st.memory_bytes) {
     if (m.name.empty()) continue;
@@ -299,8 +306,8 @@ RunMetrics MetricsAccumulator::snapshot(core::TimeNs now_ns) const {
     StageSummary& s = r.stages.back();
     s.sampled_std_ms = stddev(s.samples_ms);
     if (s.column.empty() || s.count == 0) continue;
-    auto [it, inserted] = r.column_mean_ms.try_emplace(s.column, 0.0);
-    it->second += s.mean_ms;
+    r.column_mean_ms[s.column] += s.mean_ms;
+    r.column_cpu_mean_ms[s.column] += s.cpu_mean_ms;
     if (s.column == "frontier") {
       ++frontier_stages;
       frontier_single = &a.s;
@@ -308,13 +315,16 @@ RunMetrics MetricsAccumulator::snapshot(core::TimeNs now_ns) const {
       r.frontier_max_ms = std::isnan(r.frontier_max_ms) ? s.max_ms : r.frontier_max_ms + s.max_ms;
     }
   }
-  auto col_s = [&](const char* c) {
-    const auto it = r.column_mean_ms.find(c);
-    return it == r.column_mean_ms.end() ? kNaN : it->second * 1e-3;
+  auto col_s = [&](const std::map<std::string, double>& cols, const char* c) {
+    const auto it = cols.find(c);
+    return it == cols.end() ? kNaN : it->second * 1e-3;
   };
-  r.topo_time_s = col_s("topo");
-  r.can_time_s = col_s("can");
-  r.sel_time_s = col_s("sel");
+  r.topo_time_s = col_s(r.column_mean_ms, "topo");
+  r.can_time_s = col_s(r.column_mean_ms, "can");
+  r.sel_time_s = col_s(r.column_mean_ms, "sel");
+  r.topo_cpu_s = col_s(r.column_cpu_mean_ms, "topo");
+  r.can_cpu_s = col_s(r.column_cpu_mean_ms, "can");
+  r.sel_cpu_s = col_s(r.column_cpu_mean_ms, "sel");
   if (frontier_stages > 0) {
     r.frontier_mean_ms = r.column_mean_ms["frontier"];
     if (frontier_stages == 1) {

@@ -131,6 +131,9 @@ std::string ReportWriter::toJson(const ReportInput& in, const std::vector<std::s
   j.field("topo_time_s", m.topo_time_s);
   j.field("can_time_s", m.can_time_s);
   j.field("sel_time_s", m.sel_time_s);
+  j.field("topo_cpu_s", m.topo_cpu_s);
+  j.field("can_cpu_s", m.can_cpu_s);
+  j.field("sel_cpu_s", m.sel_cpu_s);
   j.field("targets_total", static_cast<std::uint64_t>(m.targets_total));
   j.field("targets_found_geometric", static_cast<std::uint64_t>(m.found_geometric));
   j.field("targets_found_perception", static_cast<std::uint64_t>(m.found_perception));
@@ -139,6 +142,9 @@ std::string ReportWriter::toJson(const ReportInput& in, const std::vector<std::s
   j.field("false_positive_detections", static_cast<std::uint64_t>(m.false_positives));
   j.key("column_mean_ms").beginObject();
   for (const auto& [c, v] : m.column_mean_ms) j.field(c, v);
+  j.endObject();
+  j.key("column_cpu_mean_ms").beginObject();
+  for (const auto& [c, v] : m.column_cpu_mean_ms) j.field(c, v);
   j.endObject();
   j.endObject();
 
@@ -230,6 +236,7 @@ std::string ReportWriter::toJson(const ReportInput& in, const std::vector<std::s
     j.field("column", s.column);
     j.field("count", s.count);
     j.field("mean_ms", s.mean_ms);
+    j.field("cpu_mean_ms", s.cpu_mean_ms);
     j.field("p50_ms", s.p50_ms);
     j.field("p95_ms", s.p95_ms);
     j.field("max_ms", s.max_ms);
@@ -239,11 +246,20 @@ std::string ReportWriter::toJson(const ReportInput& in, const std::vector<std::s
     for (const double v : s.samples_ms) j.value(v);
     j.endArray();
     j.key("series_fields").beginArray();
-    for (const char* f : {"t_s", "count", "mean_ms", "p50_ms", "p95_ms", "max_ms", "last_ms"}) j.value(f);
+    for (const char* f : {"t_s", "count", "mean_ms", "p50_ms", "p95_ms", "max_ms", "last_ms", "cpu_mean_ms"}) j.value(f);
     j.endArray();
     j.key("series").beginArray();
     for (const auto& p : s.series)
-      j.beginArray().value(p.t_s).value(p.count).value(p.mean_ms).value(p.p50_ms).value(p.p95_ms).value(p.max_ms).value(p.last_ms).endArray();
+      j.beginArray()
+          .value(p.t_s)
+          .value(p.count)
+          .value(p.mean_ms)
+          .value(p.p50_ms)
+          .value(p.p95_ms)
+          .value(p.max_ms)
+          .value(p.last_ms)
+          .value(p.cpu_mean_ms)
+          .endArray();
     j.endArray();
     j.endObject();
   }
@@ -442,7 +458,10 @@ std::string ReportWriter::toMarkdown(const ReportInput& in, const std::vector<st
     << num(m.sel_time_s, 3) << " | " << pct(m.completeness_perception) << " (" << m.found_perception << "/"
     << m.targets_total << ") | " << pct(m.completeness_geometric) << " (" << m.found_geometric << "/" << m.targets_total
     << ") |\n\n";
-  o << "Topo./Can./Sel.: mean time per update of the stages mapped to each column (see the stage table); "
+  o << "Thread CPU time per update (the wall-clock columns above include waiting for a core on a loaded machine): "
+       "Topo. "
+    << num(m.topo_cpu_s, 3) << " s, Can. " << num(m.can_cpu_s, 3) << " s, Sel. " << num(m.sel_cpu_s, 3) << " s.\n\n";
+  o << "Topo./Can./Sel.: mean wall-clock time per update of the stages mapped to each column (see the stage table); "
        "Compl.: targets found / total (AprilTag: id match within the position tolerance). Flight distance from "
        "odometry; simulator truth: "
     << num(m.flight_distance_truth_m, 2) << " m.\n\n";
@@ -486,13 +505,13 @@ std::string ReportWriter::toMarkdown(const ReportInput& in, const std::vector<st
   o << "Mean over every scan (from the component's running mean); ± is the std of the per-scan times sampled with "
        "each diag/stats message (diag/stats carries no full sample list); p50/p95 from the component's last report.\n\n";
 
-  o << "## Stage timings\n\n| Component | Stage | Column | Count | Mean (ms) | p50 (ms) | p95 (ms) | Max (ms) | Sampled std (ms) "
-       "| Restarts |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  o << "## Stage timings\n\nWall clock; CPU: the timing thread's CPU time.\n\n| Component | Stage | Column | Count | Mean (ms) "
+       "| CPU mean (ms) | p50 (ms) | p95 (ms) | Max (ms) | Sampled std (ms) | Restarts |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : m.stages)
     o << "| " << cell(s.component) << " | " << cell(s.stage) << " | " << cell(s.column) << " | " << s.count << " | "
-      << num(s.mean_ms, 3) << " | " << num(s.p50_ms, 3) << " | " << num(s.p95_ms, 3) << " | " << num(s.max_ms, 3) << " | "
-      << num(s.sampled_std_ms, 3) << " | " << s.restarts << " |\n";
-  if (m.stages.empty()) o << "| - | - | - | - | - | - | - | - | - | - |\n";
+      << num(s.mean_ms, 3) << " | " << num(s.cpu_mean_ms, 3) << " | " << num(s.p50_ms, 3) << " | " << num(s.p95_ms, 3)
+      << " | " << num(s.max_ms, 3) << " | " << num(s.sampled_std_ms, 3) << " | " << s.restarts << " |\n";
+  if (m.stages.empty()) o << "| - | - | - | - | - | - | - | - | - | - | - |\n";
 
   const ComputeSummary cs = computeSummary(in);
   o << "\n## Compute\n\nMission: " << num(cs.sim_s, 1) << " s of simulated time in " << num(cs.wall_s, 1)

@@ -68,10 +68,12 @@ TEST_F(CompareRuns, PrintsOneMarkdownTable) {
   const ProcResult r = runCommand(script() + " " + (dir_ / "run-a").string() + " " + (dir_ / "run-b" / "report.json").string());
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("| Run | Method | Scene | Exp. Tm. (s) | Flt. Dist. (m) | Avg. Vel. (m/s) | Topo. Tm. (s) | "
-                       "Can. Tm. (s) | Sel. Tm. (s) | Compl. AprilTag (%) | Compl. geometric (%) |"),
+                       "Can. Tm. (s) | Sel. Tm. (s) | Topo. CPU (s) | Can. CPU (s) | Sel. CPU (s) | Compl. AprilTag (%) | "
+                       "Compl. geometric (%) |"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("| run-a | SLIDER | forest | 60.00 | 70.00 | 1.17 | 0.020 | 0.030 | 0.014 | 50.0 (2/4) | 75.0 (3/4) | 5.00 | 1.34 |"),
+  EXPECT_NE(r.out.find("| run-a | SLIDER | forest | 60.00 | 70.00 | 1.17 | 0.020 | 0.030 | 0.014 | 0.016 | 0.024 | 0.011 | 50.0 (2/4) | "
+                       "75.0 (3/4) | 5.00 | 1.34 |"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("| run-b | greedy | forest |"), std::string::npos) << r.out;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "slider/ground_station/metrics.h"
 #include "synthetic_run.h"
@@ -198,6 +199,7 @@ TEST(Metrics, StageTimingsFoldRestartsAndSumColumns) {
     t.name = stage;
     t.count = count;
     t.mean_ms = t.p50_ms = t.p95_ms = t.max_ms = t.last_ms = mean;
+    t.cpu_mean_ms = mean / 2;   // half the wall time on the thread's CPU clock
     s.stages.push_back(t);
     return s;
   };
@@ -209,13 +211,19 @@ TEST(Metrics, StageTimingsFoldRestartsAndSumColumns) {
   acc.onStats(st("viewpoint", "viewpoint.cluster", 4, 3.0));
   core::ComponentStats bad = st("viewpoint", "viewpoint.cluster", 5, std::nan(""));
   acc.onStats(bad);
+  core::ComponentStats bad_cpu = st("viewpoint", "viewpoint.cluster", 5, 3.0);
+  bad_cpu.stages[0].cpu_mean_ms = std::numeric_limits<double>::infinity();
+  acc.onStats(bad_cpu);
   core::ComponentStats anon = st("", "x", 1, 1.0);
   acc.onStats(anon);
   const RunMetrics m = acc.snapshot(0);
   EXPECT_NEAR(m.topo_time_s, (30 * 10.0 + 10 * 40.0) / 40.0 * 1e-3, 1e-12);   // 17.5 ms
   EXPECT_NEAR(m.can_time_s, 0.005, 1e-12);
   EXPECT_TRUE(std::isnan(m.sel_time_s));
-  EXPECT_EQ(m.input.stats_non_finite, 1u);
+  EXPECT_NEAR(m.topo_cpu_s, m.topo_time_s / 2, 1e-12) << "the CPU column folds restarts like the wall one";
+  EXPECT_NEAR(m.can_cpu_s, 0.0025, 1e-12);
+  EXPECT_TRUE(std::isnan(m.sel_cpu_s));
+  EXPECT_EQ(m.input.stats_non_finite, 2u);
   EXPECT_EQ(m.input.stats_dropped_no_name, 1u);
   for (const auto& s : m.stages)
     if (s.component == "topology") {

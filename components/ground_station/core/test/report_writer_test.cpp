@@ -71,6 +71,8 @@ TEST(ReportWriter, WritesJsonMarkdownAndPlots) {
   EXPECT_NEAR(j["table2"]["exploration_time_s"].get<double>(), 60.0, 1e-6);
   EXPECT_NEAR(j["table2"]["flight_distance_m"].get<double>(), 70.0, 1e-6);
   EXPECT_NEAR(j["table2"]["topo_time_s"].get<double>(), 0.020, 1e-9);
+  EXPECT_NEAR(j["table2"]["topo_cpu_s"].get<double>(), 0.016, 1e-9);
+  EXPECT_NEAR(j["table2"]["sel_cpu_s"].get<double>(), 0.0112, 1e-9);
   EXPECT_NEAR(j["table2"]["completeness_perception"].get<double>(), 0.5, 1e-12);
   EXPECT_NEAR(j["table2"]["completeness_geometric"].get<double>(), 0.75, 1e-12);
   EXPECT_EQ(j["table3"]["env_total_peak_bytes"].get<std::uint64_t>(), 1410000u);

@@ -106,6 +106,7 @@ inline core::ComponentStats stats(const std::string& component, double t_s, std:
     st.mean_ms = st.p50_ms = st.last_ms = 14.0;
     st.p95_ms = st.max_ms = 18.0;
   }
+  st.cpu_mean_ms = 0.8 * st.mean_ms;   // a fifth of each update spent waiting for a core
   s.stages.push_back(st);
   return s;
 }

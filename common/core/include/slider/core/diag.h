@@ -16,6 +16,10 @@ struct StageTiming {
   std::uint64_t count = 0;             // samples since start
   double mean_ms = 0, p50_ms = 0, p95_ms = 0, max_ms = 0;  // over the whole run
   double last_ms = 0;
+  // CPU time of the thread that timed the stage, per sample, mean over the run: the wall times
+  // above include waiting for the cores on a loaded machine, this does not (work the stage hands
+  // to other threads is not in it).
+  double cpu_mean_ms = 0;
   bool operator==(const StageTiming&) const = default;
 };
 

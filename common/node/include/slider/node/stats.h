@@ -1,6 +1,6 @@
 #pragma once
 // Timings, memory and counters of one component, published on diag/stats at 1 Hz.
-//   { auto t = stats.time("frontier.detect"); core_.process(scan); }
+//   { auto t = stats.time("frontier.detect"); core_.process(scan); }   // wall and thread CPU time
 //   stats.setBytes("frontier.m_obs", core_.memory().m_obs);
 //   stats.add("frontier.dropped_nan", n);
 #include <chrono>
@@ -14,25 +14,35 @@
 
 namespace slider::node {
 
+// CPU time of the calling thread (ms).
+double threadCpuMs();
+
 class Stats {
  public:
   explicit Stats(std::string component);
 
+  // Times a stage on the wall clock and on the calling thread's CPU clock.
   class Scope {
    public:
-    Scope(Stats& s, std::string stage) : s_(s), stage_(std::move(stage)), t0_(std::chrono::steady_clock::now()) {}
+    Scope(Stats& s, std::string stage)
+        : s_(s), stage_(std::move(stage)), t0_(std::chrono::steady_clock::now()), cpu0_ms_(threadCpuMs()) {}
     Scope(const Scope&) = delete;
     Scope& operator=(const Scope&) = delete;
-    ~Scope() { s_.record(stage_, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count()); }
+    ~Scope() {
+      s_.record(stage_, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count(),
+                threadCpuMs() - cpu0_ms_);
+    }
 
    private:
     Stats& s_;
     std::string stage_;
     std::chrono::steady_clock::time_point t0_;
+    double cpu0_ms_;
   };
 
   [[nodiscard]] Scope time(std::string stage) { return Scope(*this, std::move(stage)); }
-  void record(const std::string& stage, double ms);
+  // One sample of a stage: wall time and CPU time of the thread that ran it (ms).
+  void record(const std::string& stage, double wall_ms, double cpu_ms);
   void setBytes(const std::string& name, std::uint64_t bytes);
   void add(const std::string& counter, std::uint64_t n = 1);
   void set(const std::string& counter, std::uint64_t value);
@@ -51,6 +61,7 @@ class Stats {
     std::vector<float> samples;  // capped; reservoir-sampled beyond the cap
     std::uint64_t count = 0;
     double sum = 0, max = 0, last = 0;
+    double cpu_sum = 0;
   };
   mutable std::mutex mutex_;
   std::string component_;

@@ -94,12 +94,14 @@ struct StageSeriesPoint {
   double t_s = 0;          // mission time since the start, s (RunMetrics; negative before it)
   std::uint64_t count = 0; // cumulative over restarts
   double mean_ms = 0, p50_ms = 0, p95_ms = 0, max_ms = 0, last_ms = 0;
+  double cpu_mean_ms = 0;  // thread CPU time per sample, run mean over restarts
 };
 
 struct StageSummary {
   std::string component, stage, column;   // column empty when unmapped
   std::uint64_t count = 0;                 // samples over the run (all restarts)
-  double mean_ms = kNaN;                   // run mean over all restarts
+  double mean_ms = kNaN;                   // run mean over all restarts (wall clock)
+  double cpu_mean_ms = kNaN;               // run mean of the timing thread's CPU time over all restarts
   double p50_ms = kNaN, p95_ms = kNaN;     // from the latest sample (current process)
   double max_ms = kNaN;                    // max over the run
   double sampled_std_ms = kNaN;            // std of the last_ms values seen in the stats samples
@@ -178,8 +180,10 @@ struct RunMetrics {
   double flight_distance_truth_m = kNaN;     // sim truth over the same span
   double average_velocity_mps = kNaN;
   double max_speed_odom_mps = 0.0;
-  double topo_time_s = kNaN, can_time_s = kNaN, sel_time_s = kNaN;
-  std::map<std::string, double> column_mean_ms;   // every mapped column with data
+  double topo_time_s = kNaN, can_time_s = kNaN, sel_time_s = kNaN;   // wall clock per update
+  double topo_cpu_s = kNaN, can_cpu_s = kNaN, sel_cpu_s = kNaN;      // thread CPU time per update
+  std::map<std::string, double> column_mean_ms;       // every mapped column with data (wall clock)
+  std::map<std::string, double> column_cpu_mean_ms;   // the same columns, thread CPU time
   std::size_t targets_total = 0, found_geometric = 0, found_perception = 0, false_positives = 0;
   double completeness_geometric = kNaN, completeness_perception = kNaN;   // [0, 1]
   double first_target_geometric_s = kNaN, last_target_geometric_s = kNaN;    // since start
@@ -242,9 +246,9 @@ class MetricsAccumulator {
   struct StageAcc {
     StageSummary s;
     std::uint64_t base_count = 0;   // folded from previous incarnations
-    double base_total_ms = 0.0;
+    double base_total_ms = 0.0, base_total_cpu_ms = 0.0;
     std::uint64_t cur_count = 0;
-    double cur_mean_ms = 0.0;
+    double cur_mean_ms = 0.0, cur_cpu_mean_ms = 0.0;
   };
   [[nodiscard]] double relTime(core::TimeNs t) const;
   [[nodiscard]] bool inMission(core::TimeNs t) const;
