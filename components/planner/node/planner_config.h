@@ -48,6 +48,7 @@ inline void readSelectionConfig(const config::Section& planner, const LocalPlann
   sel.get("hysteresis_ratio", s.hysteresis_ratio, {0.01, 1.0});
   sel.get("follow_previous_tour", s.follow_previous_tour);
   sel.get("warm_start_tour", s.warm_start_tour);
+  sel.get("local_first_radius_m", s.local_first_radius_m);
   sel.get("goal_reached_dist_m", s.goal_reached_dist_m, {0.01, 10.0}, "m");
   sel.get("goal_reached_yaw_rad", s.goal_reached_yaw_rad, {0.01, 3.14159}, "rad");
   sel.get("graph_attach_radius_m", paths.attach_radius_m, {0.1, 1000.0}, "m");

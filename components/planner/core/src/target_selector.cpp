@@ -17,6 +17,7 @@ void TargetSelectorConfig::validate() const {
   if (!in(min_speed_for_direction, 0.0, 10.0)) throw std::invalid_argument("TargetSelectorConfig.min_speed_for_direction must be in [0, 10]");
   if (!in(no_path_factor, 1.0, 100.0)) throw std::invalid_argument("TargetSelectorConfig.no_path_factor must be in [1, 100]");
   if (!(in(hysteresis_ratio, 0.0, 1.0) && hysteresis_ratio > 0.0)) throw std::invalid_argument("TargetSelectorConfig.hysteresis_ratio must be in (0, 1]");
+  if (!in(local_first_radius_m, 0.0, 1000.0)) throw std::invalid_argument("TargetSelectorConfig.local_first_radius_m must be in [0, 1000]");
   if (!(in(goal_reached_dist_m, 0.0, 10.0) && goal_reached_dist_m > 0.0)) throw std::invalid_argument("TargetSelectorConfig.goal_reached_dist_m must be in (0, 10]");
   if (!(in(goal_reached_yaw_rad, 0.0, M_PI) && goal_reached_yaw_rad > 0.0)) throw std::invalid_argument("TargetSelectorConfig.goal_reached_yaw_rad must be in (0, pi]");
   atsp.validate();
@@ -166,6 +167,17 @@ SelectionResult TargetSelector::select(const Vec3& robot_w, const Vec3& velocity
       C(i, j) = transition(length(L, i, j, pts[ui], pts[uj]), yaws[ui], yaws[uj]);
       if (i == 0) C(i, j) += robotPenalty(robot_w, velocity_w, pts[uj]);
     }
+  if (cfg_.local_first_radius_m > 0.0) {
+    // A tour that comes back from a far VC to a near one pays a penalty larger than any tour
+    // over them, so the cheapest tours visit every near VC first.
+    constexpr double kComeBackPenaltyS = 1e6;
+    std::vector<bool> near(static_cast<std::size_t>(nv + 1), false);
+    for (Eigen::Index j = 1; j <= nv; ++j)
+      near[static_cast<std::size_t>(j)] = length(L, 0, j, pts[0], pts[static_cast<std::size_t>(j)]) <= cfg_.local_first_radius_m;
+    for (Eigen::Index i = 1; i <= nv; ++i)
+      for (Eigen::Index j = 1; j <= nv; ++j)
+        if (i != j && !near[static_cast<std::size_t>(i)] && near[static_cast<std::size_t>(j)]) C(i, j) += kComeBackPenaltyS;
+  }
   std::unordered_map<std::uint32_t, int> index_of_id;  // VC id -> index into pts (1..nv), for the previous tour
   if (cfg_.warm_start_tour || cfg_.follow_previous_tour)
     for (Eigen::Index j = 1; j <= nv; ++j)

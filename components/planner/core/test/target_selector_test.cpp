@@ -71,6 +71,42 @@ TEST(TargetSelector, TourDiffersFromGreedyOnALine) {
   EXPECT_EQ(rg.goal.vc_id, 2u);
 }
 
+TEST(TargetSelector, LocalFirstFinishesTheSurroundingsBeforeLeaving) {
+  // Robot at 0; a VC 6 m behind, two far behind (x = -100, -110), four ahead (10..40). The
+  // cheapest open tour goes ahead and takes the one 6 m behind on the way to the far ones
+  // (the left-behind cluster: new frontiers ahead keep it last). With local_first_radius_m =
+  // 8 it is visited first, then the ones ahead, then the far ones.
+  core::ViewpointClusterSet set;
+  set.clusters.push_back(vc(1, {{Vec3(-6, 0, 1), 0.0}}, 100));
+  set.clusters.push_back(vc(2, {{Vec3(-100, 0, 1), 0.0}}, 110));
+  set.clusters.push_back(vc(3, {{Vec3(-110, 0, 1), 0.0}}, 120));
+  for (int k = 0; k < 4; ++k) set.clusters.push_back(vc(4 + k, {{Vec3(10.0 * (k + 1), 0, 1), 0.0}}, 200 + k * 10));
+  TargetSelectorConfig cfg;
+  TargetSelector plain(cfg);
+  const auto rp = plain.select(Vec3(0, 0, 1), Vec3::Zero(), 0.0, set, EuclidPaths{});
+  ASSERT_TRUE(rp.has_goal);
+  ASSERT_EQ(rp.tour.size(), 7u);
+  EXPECT_EQ(std::vector<std::uint32_t>(rp.tour.begin() + 4, rp.tour.end()), (std::vector<std::uint32_t>{1, 2, 3}))
+      << "the near VC after the four ahead";
+  cfg.local_first_radius_m = 8.0;
+  TargetSelector local(cfg);
+  // First without the near VC: the goal is ahead. When the near VC appears, the goal ahead is
+  // given up for it (the tour keeping it would come back: the penalty outweighs the hysteresis).
+  core::ViewpointClusterSet ahead = set;
+  ahead.clusters.erase(ahead.clusters.begin());
+  const auto first = local.select(Vec3(0, 0, 1), Vec3::Zero(), 0.0, ahead, EuclidPaths{});
+  ASSERT_TRUE(first.has_goal);
+  EXPECT_NE(first.goal.vc_id, 1u);
+  const auto rl = local.select(Vec3(0, 0, 1), Vec3::Zero(), 0.0, set, EuclidPaths{});
+  ASSERT_TRUE(rl.has_goal);
+  EXPECT_EQ(rl.goal.vc_id, 1u);
+  ASSERT_EQ(rl.tour.size(), 7u);
+  EXPECT_EQ(rl.tour.front(), 1u);
+  EXPECT_EQ(std::vector<std::uint32_t>(rl.tour.end() - 2, rl.tour.end()), (std::vector<std::uint32_t>{2, 3}));
+  cfg.local_first_radius_m = -1.0;
+  EXPECT_THROW(TargetSelector{cfg}, std::invalid_argument);
+}
+
 TEST(TargetSelector, GraphCostBeatsEuclideanProximity) {
   // VC A is 3 m away in a straight line but 30 m by the graph (a wall); B is 6 m away.
   core::ViewpointClusterSet set;

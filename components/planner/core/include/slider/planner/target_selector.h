@@ -34,6 +34,10 @@ struct TargetSelectorConfig {
   // Tour mode: the ATSP starts from the previous replan's tour (its VCs still present, the new
   // ones inserted where they cost least) instead of two fresh constructions.
   bool warm_start_tour = false;
+  // Tour mode: the VCs within this path length of the robot come first in the tour, in the
+  // order the ATSP finds for them (TARE's local horizon: the robot finishes its surroundings
+  // before it leaves them); m, [0, 1000], 0 = off.
+  double local_first_radius_m = 0.0;
   // Tour mode: also on replans that keep the goal, order the goal's VC from the goal to give
   // SelectionResult::next_w (a small ATSP per replan; the planner asks for it only with fly_through).
   bool next_for_kept_goal = true;
