@@ -52,7 +52,10 @@ class FrontierNode {
   // Lockstep rule (b): a scan is processed once the map update built from it (same or later
   // stamp) has been applied, so the grid holds the scan's obstacles regardless of arrival order.
   void onMap(const core::MapUpdate& u, bool state_topic = false) {
-    const auto r = state_topic ? replica_.applyKeyframe(u) : replica_.applyUpdate(u);
+    const auto r = [&] {
+      auto t = ctx_.stats().time("frontier.map_apply");   // the replica's update (occupancy only)
+      return state_topic ? replica_.applyKeyframe(u) : replica_.applyUpdate(u);
+    }();
     if (!r.ok()) ctx_.stats().add(std::string("frontier.map_") + map::toString(r.status));
     drain();
   }

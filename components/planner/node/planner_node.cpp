@@ -111,7 +111,10 @@ class PlannerNode {
       last_map_seq_ = u.seq;
       have_map_seq_ = true;
     }
-    const auto r = state_topic ? replica_.applyKeyframe(u) : replica_.applyUpdate(u);
+    const auto r = [&] {
+      auto t = ctx_.stats().time("planner.map_apply");   // the replica's update (inflation included)
+      return state_topic ? replica_.applyKeyframe(u) : replica_.applyUpdate(u);
+    }();
     if (!r.ok()) {
       ctx_.stats().add(std::string("map.") + map::toString(r.status));
       return;

@@ -71,7 +71,10 @@ class TopologyNode {
 
  private:
   void onMap(const core::MapUpdate& u, bool state_topic = false) {
-    const auto r = state_topic ? replica_.applyKeyframe(u) : replica_.applyUpdate(u);
+    const auto r = [&] {
+      auto t = ctx_.stats().time("topology.map_apply");   // the replica's update (inflation included)
+      return state_topic ? replica_.applyKeyframe(u) : replica_.applyUpdate(u);
+    }();
     if (!r.ok()) {
       ctx_.stats().add(std::string("map.") + map::toString(r.status));
       return;

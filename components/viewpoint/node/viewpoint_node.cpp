@@ -75,7 +75,10 @@ class ViewpointNode {
 
  private:
   void onMap(const core::MapUpdate& u, bool state_topic = false) {
-    const auto r = state_topic ? replica_.applyKeyframe(u) : replica_.applyUpdate(u);
+    const auto r = [&] {
+      auto t = ctx_.stats().time("viewpoint.map_apply");   // the replica's update (inflation included)
+      return state_topic ? replica_.applyKeyframe(u) : replica_.applyUpdate(u);
+    }();
     if (!r.ok()) ctx_.stats().add(std::string("map.") + map::toString(r.status));
   }
 
