@@ -80,19 +80,36 @@ TEST(MissionQuick, LockstepTwiceWithOneSeedGivesTheSameTrajectory) {
   const auto& ta = a.report["series"]["trajectory"];
   const auto& tb = b.report["series"]["trajectory"];
   ASSERT_GT(ta.size(), 200u) << "too short a flight to compare";
-  // The ground station may or may not log the odometry stamped exactly at the time limit
-  // before it ends the mission (clock tick and odometry of the last step race; seen once on a
-  // loaded machine: 251 vs 250 samples, same distance): at most that one last sample differs.
-  const std::size_t n = std::min(ta.size(), tb.size());
-  ASSERT_LE(std::max(ta.size(), tb.size()) - n, 1u);
-  const auto& longer = ta.size() > n ? ta : tb;
-  if (longer.size() > n) {
-    EXPECT_GE(longer[n][0].get<double>(), 25.0 - 1e-6) << "the extra sample is not the last one";
-  }
+  // The ground station starts the mission at its first tick after the clock starts, which can
+  // fall a tick apart in sim time between two runs (seen on a loaded machine: t = 0 against
+  // 0.02 s for the same first odometry sample), and the time limit runs from it. So the samples
+  // are compared at their sim time (mission start + t; the ground station stores the first
+  // sample of each 0.1 s bin of sim time): the first one or two and the last one may differ,
+  // every other one is the same.
+  const double start_a = a.report["mission"]["started_s"].get<double>();
+  const double start_b = b.report["mission"]["started_s"].get<double>();
+  auto simTime = [](const nlohmann::json& sample, double start) {
+    return std::round((start + sample[0].get<double>()) * 1000.0) / 1000.0;   // ms: odometry comes every 20 ms
+  };
+  // From the later of the two second samples (the first one of a bin may differ) on.
+  const double from = std::max(simTime(ta[1], start_a), simTime(tb[1], start_b));
+  std::size_t ia = 0, ib = 0;
+  while (ia < ta.size() && simTime(ta[ia], start_a) < from) ++ia;
+  while (ib < tb.size() && simTime(tb[ib], start_b) < from) ++ib;
+  ASSERT_LE(std::max(ia, ib), 2u) << "the runs' samples start " << std::max(ia, ib) << " samples apart";
+  const std::size_t n = std::min(ta.size() - ia, tb.size() - ib);
+  ASSERT_LE(std::max(ta.size() - ia, tb.size() - ib) - n, 1u) << "more than the last sample differs";
   double moved = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    ASSERT_EQ(ta[i], tb[i]) << "runs diverge at sample " << i << " (t = " << ta[i][0] << " s)";
-    if (i > 0) moved += std::hypot(ta[i][1].get<double>() - ta[i - 1][1].get<double>(), ta[i][2].get<double>() - ta[i - 1][2].get<double>());
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& sa = ta[ia + k];
+    const auto& sb = tb[ib + k];
+    ASSERT_EQ(simTime(sa, start_a), simTime(sb, start_b)) << "sample " << k << ": sampled at different sim times";
+    for (int f = 1; f <= 4; ++f)
+      ASSERT_EQ(sa[f], sb[f]) << "runs diverge at sim time " << simTime(sa, start_a) << " s (field " << f << ")";
+    if (k > 0) {
+      const auto& prev = ta[ia + k - 1];
+      moved += std::hypot(sa[1].get<double>() - prev[1].get<double>(), sa[2].get<double>() - prev[2].get<double>());
+    }
   }
   EXPECT_GT(moved, 10.0) << "the vehicle barely moved: the comparison proves little";
 }

@@ -105,9 +105,14 @@ void MetricsAccumulator::onOdometry(const core::Odometry& odom) {
     }
     const double speed = odom.velocity_w.norm();
     max_speed_ = std::max(max_speed_, speed);
-    if (traj_.empty() || core::toSec(odom.stamp_ns - last_traj_ns_) >= cfg_.trajectory_sample_s) {
+    // The first sample of each trajectory_sample_s bin of sim time (bins from time 0, not from
+    // the mission start or the first sample): one flight gives the same series whenever the
+    // ground station joined or started the mission.
+    const std::int64_t sample_ns = core::fromSec(cfg_.trajectory_sample_s);
+    const std::int64_t bin = sample_ns > 0 ? odom.stamp_ns / sample_ns : odom.stamp_ns;
+    if (traj_.empty() || bin != last_traj_bin_) {
       push(traj_, TrajectoryPoint{core::toSec(odom.stamp_ns), odom.pose_w.position, speed});
-      last_traj_ns_ = odom.stamp_ns;
+      last_traj_bin_ = bin;
     }
   }
   last_odom_ = odom;

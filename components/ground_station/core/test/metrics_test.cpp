@@ -250,6 +250,37 @@ TEST(Metrics, ConfigValidateNamesTheField) {
   EXPECT_THROW(MetricsAccumulator{e}, std::invalid_argument);
 }
 
+TEST(Metrics, TrajectorySamplesDoNotDependOnTheMissionStart) {
+  // One flight (odometry at 50 Hz from t = 10 s) seen by two ground stations whose missions
+  // started at 10.00 s and at 10.03 s (a ground-station tick later): the same sim times are
+  // stored from the second 0.1 s bin on, 10.10, 10.20, ... (with "0.1 s since the last
+  // stored", the second would store 10.04, 10.14, ...).
+  auto run = [](double start_s) {
+    MetricsAccumulator acc{MetricsConfig{}};
+    core::MissionStatus ms;
+    ms.state = core::MissionState::kRunning;
+    ms.started_ns = core::fromSec(start_s);
+    acc.onMissionStatus(ms);
+    for (int i = 0; i <= 100; ++i) {
+      core::Odometry o;
+      o.stamp_ns = core::fromSec(10.0) + core::fromSec(0.02) * i;
+      o.pose_w.position = core::Vec3(0.1 * i, 0, 1);
+      acc.onOdometry(o);
+    }
+    std::vector<double> abs_t;
+    const RunMetrics m = acc.snapshot(core::fromSec(12.0));
+    for (const auto& p : m.trajectory) abs_t.push_back(std::round((p.t_s + start_s) * 1000.0) / 1000.0);
+    return abs_t;
+  };
+  const std::vector<double> a = run(10.0), b = run(10.03);
+  ASSERT_EQ(a.size(), 21u);
+  ASSERT_EQ(b.size(), 21u);
+  EXPECT_DOUBLE_EQ(a[0], 10.0);
+  EXPECT_DOUBLE_EQ(b[0], 10.04);
+  EXPECT_EQ(std::vector<double>(a.begin() + 1, a.end()), std::vector<double>(b.begin() + 1, b.end()));
+  EXPECT_DOUBLE_EQ(b[1], 10.1);
+}
+
 TEST(Metrics, SeriesCapIsCounted) {
   MetricsConfig c;
   c.max_series_points = 10;

@@ -80,7 +80,8 @@ struct MetricsConfig {
   // An odometry step implying a higher speed is a jump (reset / teleport): not integrated,
   // counted, m/s. Range (0, 1000].
   double max_plausible_speed_mps = 50.0;
-  // Minimum time between stored trajectory points (distance uses every sample), s. [0, 60].
+  // Trajectory points: the first odometry sample of each bin of this much sim time, bins from
+  // time 0 (distance uses every sample); 0 = every sample. s, [0, 60].
   double trajectory_sample_s = 0.1;
   // Minimum time between stored coverage / targets-found points, s. Range [0, 600].
   double series_sample_s = 0.5;
@@ -264,7 +265,7 @@ class MetricsAccumulator {
   std::optional<core::Odometry> last_odom_;
   double distance_m_ = 0.0;
   double max_speed_ = 0.0;
-  core::TimeNs last_traj_ns_ = std::numeric_limits<core::TimeNs>::min();
+  std::int64_t last_traj_bin_ = 0;   // trajectory_sample_s bin of the last stored trajectory sample
   std::vector<TrajectoryPoint> traj_;
 
   std::map<std::pair<std::string, std::string>, StageAcc> stages_;
