@@ -26,7 +26,7 @@ ground_station:
     expected_components: []   # flagged lost if never seen
   metrics:
     max_plausible_speed_mps: 50.0   # m/s: odometry jumps above are not counted as distance
-    trajectory_sample_s: 0.1  # s: top-view trajectory sampling
+    trajectory_sample_s: 0.1  # s: the trajectory keeps the first odometry sample of each bin of this much sim time (bins from time 0)
     series_sample_s: 0.5      # s: time-series sampling
   report:
     plot_width_px: 1200
