@@ -36,7 +36,7 @@ planner:
     hysteresis_ratio: 0.8       # [0.01, 1]: switch goal only when the new tour costs < ratio * keep cost
     follow_previous_tour: false # tour mode, goal reached / gone / abandoned: the same hysteresis keeps the previous tour's next VC (garage seed 1, 200 s: coverage 3.9 % off vs 2.2 % on; forest: no clean comparison; off)
     warm_start_tour: false      # tour mode: the ATSP starts from the previous replan's tour (its VCs still present, new ones inserted where they cost least) instead of two fresh constructions
-    local_first_radius_m: 0.0   # m, [0, 1000]: tour mode: the VCs within this path length of the robot come first in the tour (0 = off). 15 m, session 19: garage seed 1 at 1500 s 11/16, cov. 41.8 % vs 11/16, 41.4 % (ahead by 1.5-3 points from 100 to 1200 s), forest seed 1 661.9 s vs 665.9 s: off
+    local_first_radius_m: 0.0   # m, [0, 1000]: tour mode: the VCs within this path length of the robot come first in the tour (0 = off). 15 m, session 19: garage seed 1 at 1500 s 11/16, cov. 41.8 % vs 11/16, 41.4 % (ahead by 1.5-3 points from 100 to 1200 s), forest seed 1 661.9 s vs 665.9 s, garage seed 2 7/16 vs 9/16: off
     goal_reached_dist_m: 0.6    # m, [0.01, 10]
     goal_reached_yaw_rad: 3.14159  # rad, [0.01, pi] (pi: any yaw, omnidirectional sensors)
     graph_attach_radius_m: 8.0  # m, [0.1, 1000]: query points connect to graph nodes within this
