@@ -109,8 +109,8 @@ void MetricsAccumulator::onOdometry(const core::Odometry& odom) {
     // the mission start or the first sample): one flight gives the same series whenever the
     // ground station joined or started the mission.
     const std::int64_t sample_ns = core::fromSec(cfg_.trajectory_sample_s);
-    const std::int64_t bin = sample_ns > 0 ? odom.stamp_ns / sample_ns : odom.stamp_ns;
-    if (traj_.empty() || bin != last_traj_bin_) {
+    const std::int64_t bin = sample_ns > 0 ? odom.stamp_ns / sample_ns : 0;
+    if (traj_.empty() || sample_ns <= 0 || bin != last_traj_bin_) {   // 0: every sample, as configured
       push(traj_, TrajectoryPoint{core::toSec(odom.stamp_ns), odom.pose_w.position, speed});
       last_traj_bin_ = bin;
     }
