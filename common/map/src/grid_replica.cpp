@@ -69,12 +69,21 @@ ApplyResult GridReplica::applyUpdate(const core::MapUpdate& u) {
       r.reason = "keyframe seq " + std::to_string(u.seq) + " not newer than " + std::to_string(last_seq_);
       return r;
     }
-    if (same_layout) grid_->reset(u.window_center_i);
-    else grid_.emplace(u.resolution_m, u.window_size_i, u.window_center_i,
-                       layers_ == ReplicaLayers::kOccupancyOnly ? 0.0 : u.inflation_radius_m);
+    if (same_layout) {
+      // The grid's counts depend only on the occupied set inside the window, so sliding to the
+      // keyframe's window and changing the cells that differ ends in the state a reset would.
+      r.slid = u.window_center_i != grid_->index().center();
+      grid_->slideTo(u.window_center_i);
+      const OccupancyGrid::Assigned a = grid_->assignOccupied(u.occupied_added);
+      r.cells_added = a.added;
+      r.cells_removed = a.removed;
+    } else {
+      grid_.emplace(u.resolution_m, u.window_size_i, u.window_center_i,
+                    layers_ == ReplicaLayers::kOccupancyOnly ? 0.0 : u.inflation_radius_m);
+      for (std::size_t i = 0; i < u.occupied_added.size(); i += 3)
+        r.cells_added += grid_->setOccupied(Vec3i(u.occupied_added[i], u.occupied_added[i + 1], u.occupied_added[i + 2]));
+    }
     inflation_radius_m_ = u.inflation_radius_m;
-    for (std::size_t i = 0; i < u.occupied_added.size(); i += 3)
-      r.cells_added += grid_->setOccupied(Vec3i(u.occupied_added[i], u.occupied_added[i + 1], u.occupied_added[i + 2]));
     synced_ = true;
     anchored_by_stamp_ = false;
     last_seq_ = u.seq;

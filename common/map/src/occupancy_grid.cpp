@@ -34,14 +34,16 @@ OccupancyGrid::OccupancyGrid(double resolution_m, const Vec3i& size_i, const Vec
   }
   if (kernel_cells_ > kMaxKernelCells)
     throw std::invalid_argument("inflation_radius_m: kernel of " + std::to_string(kernel_cells_) + " cells too large");
+  counted_ = kernel_cells_ > 1;
   wide_ = kernel_cells_ > std::numeric_limits<std::uint8_t>::max();
   const std::size_t n = index_.cellCount();
   bits_.assign((n + 63) / 64, 0);
+  if (!counted_) return;
   if (wide_) counts16_.assign(n, 0); else counts8_.assign(n, 0);
 }
 
 void OccupancyGrid::inflate(const Vec3i& c, int delta, const IndexBox& region) {
-  if (region.empty()) return;
+  if (!counted_ || region.empty()) return;
   const Vec3i& s = index_.size();
   for (const KernelRun& r : kernel_) {
     const int x = c.x() + r.dx, y = c.y() + r.dy;
@@ -81,9 +83,40 @@ bool OccupancyGrid::clearOccupied(const Vec3i& idx_g) {
   return true;
 }
 
+OccupancyGrid::Assigned OccupancyGrid::assignOccupied(const std::vector<std::int32_t>& cells) {
+  std::vector<std::uint64_t> want(bits_.size(), 0);
+  for (std::size_t i = 0; i + 2 < cells.size(); i += 3) {
+    const Vec3i c(cells[i], cells[i + 1], cells[i + 2]);
+    if (!index_.inWindow(c)) continue;
+    const std::size_t a = index_.address(c);
+    want[a >> 6] |= std::uint64_t{1} << (a & 63U);
+  }
+  Assigned r;
+  for (std::size_t w = 0; w < bits_.size(); ++w) {
+    std::uint64_t diff = bits_[w] ^ want[w];
+    while (diff != 0) {
+      const std::size_t a = w * 64 + static_cast<std::size_t>(std::countr_zero(diff));
+      diff &= diff - 1;
+      const Vec3i g = index_.localToGlobal(index_.addressToLocal(a));
+      if ((want[w] >> (a & 63U)) & 1U) {
+        setOccupied(g);
+        ++r.added;
+      } else {
+        clearOccupied(g);
+        ++r.removed;
+      }
+    }
+  }
+  return r;
+}
+
 void OccupancyGrid::clearRun(std::size_t addr, std::size_t len) {
-  if (wide_) std::fill_n(counts16_.begin() + static_cast<std::ptrdiff_t>(addr), len, std::uint16_t{0});
-  else std::fill_n(counts8_.begin() + static_cast<std::ptrdiff_t>(addr), len, std::uint8_t{0});
+  if (!counted_) {
+  } else if (wide_) {
+    std::fill_n(counts16_.begin() + static_cast<std::ptrdiff_t>(addr), len, std::uint16_t{0});
+  } else {
+    std::fill_n(counts8_.begin() + static_cast<std::ptrdiff_t>(addr), len, std::uint8_t{0});
+  }
   const std::size_t end = addr + len;
   for (std::size_t w = addr >> 6; w <= (end - 1) >> 6; ++w) {
     const std::size_t lo = std::max(addr, w * 64) - w * 64, hi = std::min(end, w * 64 + 64) - w * 64;
@@ -128,7 +161,7 @@ void OccupancyGrid::slideTo(const Vec3i& new_center_g, const std::function<void(
     });
   }
   index_.setCenter(new_center_g);
-  if (stay.empty() || occupied_count_ == 0) return;
+  if (!counted_ || stay.empty() || occupied_count_ == 0) return;
   // 2. Entering cells get the counts of occupied cells still inside, within the kernel
   //    radius of the entering region (each such cell visited once).
   const std::vector<IndexBox> entering = boxDifference(new_win, old_win);
@@ -272,6 +305,7 @@ bool OccupancyGrid::anyInflatedIn(const IndexBox& box) const {
   const int s_lo = posMod(b.min.z(), sz), n = b.max.z() - b.min.z() + 1;
   const int run1 = std::min(n, sz - s_lo), run2 = n - run1;
   auto anyNonZero = [&](std::size_t a, int len) {
+    if (!counted_) return findBit(a, a + static_cast<std::size_t>(len) - 1, true) != std::numeric_limits<std::size_t>::max();
     if (wide_) return std::any_of(counts16_.begin() + static_cast<std::ptrdiff_t>(a),
                                   counts16_.begin() + static_cast<std::ptrdiff_t>(a) + len, [](std::uint16_t c) { return c != 0; });
     return std::any_of(counts8_.begin() + static_cast<std::ptrdiff_t>(a),

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <set>
+#include <tuple>
 #include <stdexcept>
 
 namespace slider::map {
@@ -116,6 +118,64 @@ TEST(GridReplica, OccupancyOnlyAgreesOnOccupancyAndRefusesInflatedQueries) {
   other.inflation_radius_m = 0.3;
   EXPECT_EQ(bare.applyUpdate(other).status, UpdateStatus::kNeedsKeyframe);
   EXPECT_EQ(full.applyUpdate(other).status, UpdateStatus::kNeedsKeyframe);
+}
+
+// A keyframe on a replica that already holds a map (in sync or not) changes only the cells
+// that differ, and ends in the state of a replica that received nothing but that keyframe:
+// the same occupied cells and the same inflation count in every cell of the window.
+TEST(GridReplica, KeyframeOnAHeldMapChangesOnlyTheDifference) {
+  std::mt19937 rng(3);
+  auto randomKeyframe = [&](std::uint32_t seq, const Vec3i& centre) {
+    auto k = base(seq, true);
+    k.window_center_i = centre;
+    const Vec3i half = (k.window_size_i - Vec3i::Ones()) / 2;
+    for (int n = 0; n < 120; ++n) {
+      const Vec3i c(centre.x() + static_cast<int>(rng() % 21) - half.x(), centre.y() + static_cast<int>(rng() % 21) - half.y(),
+                    centre.z() + static_cast<int>(rng() % 11) - half.z());
+      add(k.occupied_added, c);
+    }
+    return k;
+  };
+  GridReplica held;
+  const auto k1 = randomKeyframe(1, Vec3i(-3, 2, 0));
+  ASSERT_TRUE(held.applyUpdate(k1).ok());
+  // The next keyframe: the window moved by (4, -3, 1); half of its cells are k1's.
+  auto k2 = randomKeyframe(2, Vec3i(1, -1, 1));
+  const IndexBox w2 = SlidingIndex(0.1, k2.window_size_i, k2.window_center_i).window();
+  std::set<std::tuple<int, int, int>> want, had;
+  for (std::size_t i = 0; i < k1.occupied_added.size(); i += 3) {
+    const Vec3i c(k1.occupied_added[i], k1.occupied_added[i + 1], k1.occupied_added[i + 2]);
+    had.insert({c.x(), c.y(), c.z()});
+    if (i % 2 == 0 && w2.contains(c)) add(k2.occupied_added, c);
+  }
+  for (std::size_t i = 0; i < k2.occupied_added.size(); i += 3)
+    want.insert({k2.occupied_added[i], k2.occupied_added[i + 1], k2.occupied_added[i + 2]});
+  std::size_t added = 0, removed = 0;
+  for (const auto& c : want) added += had.count(c) == 0 ? 1 : 0;
+  for (const auto& c : had)
+    removed += want.count(c) == 0 && w2.contains(Vec3i(std::get<0>(c), std::get<1>(c), std::get<2>(c))) ? 1 : 0;
+  const auto res = held.applyUpdate(k2);
+  ASSERT_TRUE(res.ok()) << res.reason;
+  EXPECT_TRUE(res.slid);
+  EXPECT_EQ(res.cells_added, added);      // not every cell of the keyframe
+  EXPECT_EQ(res.cells_removed, removed);  // cells still in the window that k2 does not hold
+  EXPECT_LT(res.cells_added, want.size());
+  GridReplica fresh;
+  ASSERT_TRUE(fresh.applyUpdate(k2).ok());
+  EXPECT_EQ(held.occupiedCells(), fresh.occupiedCells());
+  Vec3i i;
+  std::size_t differ = 0;
+  for (i.x() = w2.min.x(); i.x() <= w2.max.x(); ++i.x())
+    for (i.y() = w2.min.y(); i.y() <= w2.max.y(); ++i.y())
+      for (i.z() = w2.min.z(); i.z() <= w2.max.z(); ++i.z())
+        differ += held.grid()->inflationCount(i) != fresh.grid()->inflationCount(i) ? 1 : 0;
+  EXPECT_EQ(differ, 0U);
+  // The same keyframe again (a lost sync resolved by it) changes nothing.
+  auto k3 = k2;
+  k3.seq = 3;
+  const auto again = held.applyUpdate(k3);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again.cells_added + again.cells_removed, 0U);
 }
 
 TEST(GridReplica, SequenceWrapsAround) {

@@ -142,6 +142,44 @@ TEST(OccupancyGrid, WideKernelUsesSixteenBitCounts) {
   expectInflationMatchesBruteForce(g);
 }
 
+// A radius under one cell inflates only the cell itself: the grid keeps no counts (the
+// occupancy-only replica's grid) and every inflated query reads the occupied bits.
+TEST(OccupancyGrid, SubCellRadiusKeepsNoCountsAndInflatedIsOccupied) {
+  OccupancyGrid g(0.1, Vec3i(31, 31, 21), Vec3i(5, -7, 2), 0.05);
+  OccupancyGrid counted(0.1, Vec3i(31, 31, 21), Vec3i(5, -7, 2), 0.1);  // one cell: the 7-cell cross
+  EXPECT_EQ(g.kernelCells(), 1U);
+  EXPECT_LT(g.memoryBytes().inflation_bytes, g.index().cellCount() / 8);
+  EXPECT_GE(counted.memoryBytes().inflation_bytes, counted.index().cellCount());
+  std::mt19937 rng(11);
+  for (int round = 0; round < 6; ++round) {
+    const IndexBox w = g.index().window();
+    for (int n = 0; n < 300; ++n) {
+      const Vec3i c(w.min.x() + static_cast<int>(rng() % 31), w.min.y() + static_cast<int>(rng() % 31),
+                    w.min.z() + static_cast<int>(rng() % 21));
+      if (rng() % 4 == 0) g.clearOccupied(c); else g.setOccupied(c);
+    }
+    g.slideTo(g.index().center() + Vec3i(static_cast<int>(rng() % 7) - 3, static_cast<int>(rng() % 7) - 3, 1));
+    const IndexBox v = g.index().window();
+    Vec3i i;
+    std::size_t wrong = 0, occupied = 0;
+    for (i.x() = v.min.x(); i.x() <= v.max.x(); ++i.x())
+      for (i.y() = v.min.y(); i.y() <= v.max.y(); ++i.y())
+        for (i.z() = v.min.z(); i.z() <= v.max.z(); ++i.z()) {
+          occupied += g.occupiedAt(i) ? 1 : 0;
+          wrong += g.inflatedAt(i) != g.occupiedAt(i) ? 1 : 0;
+          wrong += g.anyInflatedIn(IndexBox{i, i}) != g.occupiedAt(i) ? 1 : 0;
+        }
+    EXPECT_EQ(wrong, 0U) << "round " << round;
+    EXPECT_GT(occupied, 100U);
+    // a box query over a column run and the inflated line test agree with the bits
+    const Vec3i c = g.occupiedCells().front();
+    EXPECT_TRUE(g.anyInflatedIn(IndexBox{c - Vec3i(0, 0, 3), c + Vec3i(0, 0, 3)}));
+    const Vec3 a = g.index().cellCenter(c) - Vec3(0.5, 0, 0), b = g.index().cellCenter(c) + Vec3(0.5, 0, 0);
+    EXPECT_FALSE(g.lineFree(a, b, true));
+    EXPECT_EQ(g.lineFree(a, b, true), g.lineFree(a, b, false));
+  }
+}
+
 TEST(OccupancyGrid, RejectsBadInflationRadius) {
   EXPECT_THROW(OccupancyGrid(0.1, Vec3i(5, 5, 5), Vec3i::Zero(), -0.1), std::invalid_argument);
   EXPECT_THROW(OccupancyGrid(0.1, Vec3i(5, 5, 5), Vec3i::Zero(), std::numeric_limits<double>::quiet_NaN()),

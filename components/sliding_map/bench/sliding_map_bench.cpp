@@ -1,5 +1,11 @@
 // sliding_map benchmark. Writes bench_results/sliding_map_bench.json (directory from --out).
 //   sliding_map_bench [--out DIR] [--scans N] [--points N] [--raycast-scans N] [--quick]
+//   sliding_map_bench --replay FLIGHT_DIR [--out DIR]   (writes DIR/sliding_map_replay.json)
+// --replay: the map/update stream a recorded flight's sliding map published
+// (FLIGHT_DIR/map_odom.slmo, scripts/record_flights.sh) applied to the two replicas the
+// consumer nodes hold (with the inflated layer: planner, topology, viewpoint; occupancy only:
+// frontier), CPU per delta and per keyframe, and the replica checked against a grid built
+// afresh from the last keyframe.
 // Figures: insertScan (20k-point scans of a synthetic cluttered scene, 5 m/s flight at 10 Hz),
 // slide, takeUpdate (delta / keyframe), hit-only vs miss counting (raycasting), point store
 // kd-tree (nanoflann dynamic) vs brute force: insert / box delete / radius / kNN, memory per
@@ -12,10 +18,13 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <string>
+#include <variant>
 #include <vector>
 
+#include "map_odom_log.h"
 #include "slider/map/grid_replica.h"
 #include "slider/sliding_map/sliding_map.h"
 #include "synthetic_scene.h"
@@ -191,11 +200,95 @@ json benchPointStore(PointStoreBackend backend, const std::vector<Vec3f>& cloud,
   return j;
 }
 
+// Replays a recorded map/update stream into both kinds of replica (see the header comment).
+json replayReplicas(const std::string& flight_dir) {
+  bench::MapOdomLogReader reader(flight_dir + "/map_odom.slmo");
+  map::GridReplica inflated(map::ReplicaLayers::kOccupancyAndInflation);
+  map::GridReplica occupancy(map::ReplicaLayers::kOccupancyOnly);
+  std::vector<double> delta_ms, slid_delta_ms, still_delta_ms, keyframe_ms, delta_occ_ms, keyframe_occ_ms, delta_cells, keyframe_cells;
+  std::optional<core::MapUpdate> last_keyframe;
+  std::size_t rejected = 0;
+  core::TimeNs t_first = 0, t_last = 0;
+  bench::MapOdomLogReader::Record rec;
+  while (reader.next(rec)) {
+    const auto* u = std::get_if<core::MapUpdate>(&rec);
+    if (u == nullptr) continue;
+    if (t_first == 0) t_first = u->stamp_ns;
+    t_last = u->stamp_ns;
+    auto t0 = Clock::now();
+    const map::ApplyResult r = inflated.applyUpdate(*u);
+    const bool ok = r.ok();
+    (u->keyframe ? keyframe_ms : delta_ms).push_back(msSince(t0));
+    if (!u->keyframe) (r.slid ? slid_delta_ms : still_delta_ms).push_back(delta_ms.back());
+    t0 = Clock::now();
+    const bool ok_occ = occupancy.applyUpdate(*u).ok();
+    (u->keyframe ? keyframe_occ_ms : delta_occ_ms).push_back(msSince(t0));
+    (u->keyframe ? keyframe_cells : delta_cells)
+        .push_back(static_cast<double>((u->occupied_added.size() + u->occupied_removed.size()) / 3));
+    if (!ok || !ok_occ) ++rejected;
+    if (u->keyframe) last_keyframe = *u;
+  }
+  json j;
+  j["flight"] = flight_dir;
+  j["timing"] = "thread CPU time, ms";
+  j["updates"] = delta_ms.size() + keyframe_ms.size();
+  j["keyframes"] = keyframe_ms.size();
+  j["rejected"] = rejected;
+  j["span_s"] = core::toSec(t_last - t_first);
+  j["delta_cells"] = summary(delta_cells);
+  j["keyframe_cells"] = summary(keyframe_cells);
+  j["inflated_replica_delta_ms"] = summary(delta_ms);
+  j["inflated_replica_keyframe_ms"] = summary(keyframe_ms);
+  j["inflated_replica_delta_with_slide_ms"] = summary(slid_delta_ms);
+  j["inflated_replica_delta_without_slide_ms"] = summary(still_delta_ms);
+  j["occupancy_replica_delta_ms"] = summary(delta_occ_ms);
+  j["occupancy_replica_keyframe_ms"] = summary(keyframe_occ_ms);
+  auto total = [](const std::vector<double>& a, const std::vector<double>& b) {
+    double s = 0;
+    for (double x : a) s += x;
+    for (double x : b) s += x;
+    return s;
+  };
+  const double span = std::max(1e-9, core::toSec(t_last - t_first));
+  j["inflated_replica_cpu_ms_per_sim_s"] = total(delta_ms, keyframe_ms) / span;
+  j["occupancy_replica_cpu_ms_per_sim_s"] = total(delta_occ_ms, keyframe_occ_ms) / span;
+  j["inflated_replica_memory_bytes"] = inflated.memoryBytes().total();
+  j["occupancy_replica_memory_bytes"] = occupancy.memoryBytes().total();
+  // The replica's state after the whole stream against a grid built afresh from the last
+  // keyframe and the deltas after it: equal occupied cells and equal inflation per cell.
+  bool equal = false;
+  if (last_keyframe) {
+    map::GridReplica fresh;
+    fresh.applyUpdate(*last_keyframe);
+    bench::MapOdomLogReader again(flight_dir + "/map_odom.slmo");
+    bool after = false;
+    while (again.next(rec))
+      if (const auto* u = std::get_if<core::MapUpdate>(&rec)) {
+        if (u->seq == last_keyframe->seq) after = true;
+        else if (after) fresh.applyUpdate(*u);
+      }
+    equal = fresh.occupiedCells() == inflated.occupiedCells() && fresh.occupiedCells() == occupancy.occupiedCells();
+    const map::OccupancyGrid* a = fresh.grid();
+    const map::OccupancyGrid* b = inflated.grid();
+    if (equal && a != nullptr && b != nullptr) {
+      const map::IndexBox w = a->index().window();
+      Vec3i i;
+      for (i.x() = w.min.x(); equal && i.x() <= w.max.x(); ++i.x())
+        for (i.y() = w.min.y(); equal && i.y() <= w.max.y(); ++i.y())
+          for (i.z() = w.min.z(); i.z() <= w.max.z(); ++i.z())
+            if (a->inflationCount(i) != b->inflationCount(i)) { equal = false; break; }
+    }
+  }
+  j["replicas_equal_to_fresh_at_end"] = equal;
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string out_dir = "bench_results";
   int n_scans = 300, n_points = 20000, raycast_scans = 60;
+  std::string replay_dir;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -207,7 +300,23 @@ int main(int argc, char** argv) {
     else if (a == "--points") n_points = std::stoi(next());
     else if (a == "--raycast-scans") raycast_scans = std::stoi(next());
     else if (a == "--quick") { n_scans = 60; raycast_scans = 10; }
+    else if (a == "--replay") replay_dir = next();
     else { std::cerr << "unknown argument " << a << "\n"; return 2; }
+  }
+  if (!replay_dir.empty()) {
+    json out;
+    try {
+      out = replayReplicas(replay_dir);
+    } catch (const std::exception& e) {
+      std::cerr << "sliding_map_bench: --replay " << replay_dir << ": " << e.what() << "\n";
+      return 1;
+    }
+    out["benchmark"] = "sliding_map_replay";
+    std::filesystem::create_directories(out_dir);
+    const std::string path_out = out_dir + "/sliding_map_replay.json";
+    std::ofstream(path_out) << out.dump(2) << "\n";
+    std::cout << out.dump(2) << "\nwritten to " << path_out << "\n";
+    return 0;
   }
   json out;
   out["benchmark"] = "sliding_map";

@@ -5,7 +5,8 @@
 // Protocol (what sliding_map emits, what applyUpdate expects):
 //   * every update carries seq (incremented by one per update, keyframes included), the
 //     window (resolution, odd size, centre) and the inflation radius;
-//   * keyframe: occupied_added is the full occupied set; the replica resets to it;
+//   * keyframe: occupied_added is the full occupied set; the replica takes it (sliding to its
+//     window and changing only the cells that differ, which ends where a reset would);
 //   * delta: applied in this order: (1) slide the window to window_center_i (cells that leave
 //     are cleared), (2) clear occupied_removed, (3) set occupied_added. All indices are global
 //     and must lie inside the new window.

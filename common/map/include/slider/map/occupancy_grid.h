@@ -5,7 +5,8 @@
 //
 // Inflated layer: per cell the number of occupied cells inside the window whose centre lies
 // within inflation_radius_m of this cell's centre (a sphere kernel of offsets). Counting makes
-// removal exact. Only cells inside the window are counted: an occupied cell that leaves the
+// removal exact. A radius under one cell inflates nothing beyond the cell itself: no counts are
+// kept then and the inflated layer is the occupied one. Only cells inside the window are counted: an occupied cell that leaves the
 // window stops inflating its neighbours (outside the window is unknown = free), and cells that
 // enter the window are given the counts of the occupied cells already inside.
 #include <cstddef>
@@ -44,11 +45,15 @@ void forEachSlotRun(const SlidingIndex& index, const IndexBox& b, Fn&& fn) {
   const int lz0 = posMod(b.min.z(), s.z());
   const int nz = b.max.z() - b.min.z() + 1;
   const int first_len = std::min(nz, s.z() - lz0);
+  const int ly0 = posMod(b.min.y(), s.y());
   Vec3i i;
-  for (i.x() = b.min.x(); i.x() <= b.max.x(); ++i.x()) {
-    const auto lx = static_cast<std::size_t>(posMod(i.x(), s.x()));
-    for (i.y() = b.min.y(); i.y() <= b.max.y(); ++i.y()) {
-      const std::size_t base = (lx * static_cast<std::size_t>(s.y()) + static_cast<std::size_t>(posMod(i.y(), s.y()))) *
+  // The local x / y indices follow the global ones incrementally (no division per column: a
+  // z slide clears one short run in every column of the window).
+  int lx = posMod(b.min.x(), s.x());
+  for (i.x() = b.min.x(); i.x() <= b.max.x(); ++i.x(), lx = lx + 1 == s.x() ? 0 : lx + 1) {
+    int ly = ly0;
+    for (i.y() = b.min.y(); i.y() <= b.max.y(); ++i.y(), ly = ly + 1 == s.y() ? 0 : ly + 1) {
+      const std::size_t base = (static_cast<std::size_t>(lx) * static_cast<std::size_t>(s.y()) + static_cast<std::size_t>(ly)) *
                                static_cast<std::size_t>(s.z());
       i.z() = b.min.z();
       fn(base + static_cast<std::size_t>(lz0), static_cast<std::size_t>(first_len), static_cast<const Vec3i&>(i));
@@ -87,6 +92,12 @@ class OccupancyGrid {
   // Change one cell; true when its state changed. Cells outside the window are ignored.
   bool setOccupied(const Vec3i& idx_g);
   bool clearOccupied(const Vec3i& idx_g);
+  // Makes the occupied set equal to `cells` (flat x y z global indices; cells outside the
+  // window are ignored) by changing only the cells that differ, so the inflation kernel runs
+  // around those alone: a replica that follows the deltas gets each keyframe for the price of
+  // one delta, where resetting and setting every cell ran the kernel around all of them.
+  struct Assigned { std::size_t added = 0, removed = 0; };
+  Assigned assignOccupied(const std::vector<std::int32_t>& cells);
 
   // Moves the window centre. Cells that leave are cleared (on_cleared is called with the
   // global index of every occupied cell that left, before it is cleared); inflation counts of
@@ -151,7 +162,10 @@ class OccupancyGrid {
   [[nodiscard]] bool bit(std::size_t a) const { return ((bits_[a >> 6] >> (a & 63U)) & 1U) != 0; }
   void setBit(std::size_t a) { bits_[a >> 6] |= (std::uint64_t{1} << (a & 63U)); }
   void clearBit(std::size_t a) { bits_[a >> 6] &= ~(std::uint64_t{1} << (a & 63U)); }
-  [[nodiscard]] std::uint32_t countAt(std::size_t a) const { return wide_ ? counts16_[a] : counts8_[a]; }
+  [[nodiscard]] std::uint32_t countAt(std::size_t a) const {
+    if (!counted_) return bit(a) ? 1U : 0U;
+    return wide_ ? counts16_[a] : counts8_[a];
+  }
   // Adds delta (+1 / -1) to the count of every kernel cell around c that lies in `region`.
   void inflate(const Vec3i& c, int delta, const IndexBox& region);
   template <class Fn>
@@ -163,6 +177,7 @@ class OccupancyGrid {
   std::vector<KernelRun> kernel_;
   int kernel_radius_i_ = 0;
   std::size_t kernel_cells_ = 1;
+  bool counted_ = true;                  // false: the kernel is the cell alone (radius < 1 cell), no counts kept
   bool wide_ = false;                    // counts need 16 bits (kernel > 255 cells)
   std::vector<std::uint64_t> bits_;      // occupied flags, one bit per slot
   std::vector<std::uint8_t> counts8_;    // inflation counts (narrow kernel)
