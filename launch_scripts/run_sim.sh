@@ -7,6 +7,12 @@
 #       [--domain N] [--time-limit S] [--no-perception] [--no-camera] [--dds PROFILE]
 #       [--set component.key=value ...] [--record DIR]
 #
+# In lockstep the ground station is a participant too (the simulator waits for its ack each
+# step): it then sees every tick and takes every sample at the step it was written, so its
+# mission start and end, its metrics and its report are the same for every run of one flight
+# (not a participant, it started the mission at whichever tick it got to first, a clock step
+# or two apart between two runs on a loaded machine).
+#
 # --record DIR also runs slider_record (a lockstep participant: the simulator waits for it),
 # which writes DIR/scans.slscan, DIR/clusters.fcrec and DIR/map_odom.slmo for the component
 # benchmarks (scripts/record_flights.sh). The binary: $SLIDER_RECORD_BIN, else
@@ -53,7 +59,7 @@ case "$mode" in
   scaled:*) mode_sets=("sim.clock.mode=scaled" "sim.clock.rate=${mode#scaled:}") ;;
   *) die "--mode: expected lockstep, realtime or scaled:RATE" ;;
 esac
-lockstep_members=("${onboard[@]}")
+lockstep_members=("${onboard[@]}" ground_station)
 if [ -n "$record_dir" ]; then
   record_bin=${SLIDER_RECORD_BIN:-$SLIDER_BIN_DIR/slider_record}
   [ -x "$record_bin" ] || die "--record: no slider_record at $record_bin (build it, or set SLIDER_RECORD_BIN)"

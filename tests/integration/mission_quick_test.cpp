@@ -67,9 +67,11 @@ void expectSafeAndHealthy(const MissionRun& m) {
   EXPECT_EQ(m.report["table2"]["targets_total"], 16);
 }
 
-// Lockstep is deterministic: the same seed and config give the same flight, sample for
-// sample (positions in the report are the odometry the ground station logged at 10 Hz of
-// sim time), whatever the scheduling of the processes.
+// Lockstep is deterministic: the same seed and config give the same flight and the same
+// report, sample for sample (positions in the report are the odometry the ground station
+// logged at 10 Hz of sim time), whatever the scheduling of the processes. The ground station
+// is a lockstep participant (run_sim.sh), so its mission start and end fall on the same step
+// in both runs too.
 TEST(MissionQuick, LockstepTwiceWithOneSeedGivesTheSameTrajectory) {
   const std::vector<std::string> args{"--seed", "3", "--time-limit", "25"};
   const MissionRun a = runMission(args, std::chrono::seconds(600));
@@ -77,39 +79,19 @@ TEST(MissionQuick, LockstepTwiceWithOneSeedGivesTheSameTrajectory) {
   ASSERT_EQ(a.rc, 0) << a.log;
   ASSERT_EQ(b.rc, 0) << b.log;
   ASSERT_TRUE(a.report.is_object() && b.report.is_object());
+  EXPECT_EQ(a.report["mission"]["started_s"], b.report["mission"]["started_s"]);
+  EXPECT_EQ(a.report["mission"]["ended_s"], b.report["mission"]["ended_s"]);
+  for (const char* k : {"exploration_time_s", "flight_distance_m", "flight_distance_truth_m", "targets_found_geometric"})
+    EXPECT_EQ(a.report["table2"][k], b.report["table2"][k]) << k;
   const auto& ta = a.report["series"]["trajectory"];
   const auto& tb = b.report["series"]["trajectory"];
   ASSERT_GT(ta.size(), 200u) << "too short a flight to compare";
-  // The ground station starts the mission at its first tick after the clock starts, which can
-  // fall a tick apart in sim time between two runs (seen on a loaded machine: t = 0 against
-  // 0.02 s for the same first odometry sample), and the time limit runs from it. So the samples
-  // are compared at their sim time (mission start + t; the ground station stores the first
-  // sample of each 0.1 s bin of sim time): the first one or two and the last one may differ,
-  // every other one is the same.
-  const double start_a = a.report["mission"]["started_s"].get<double>();
-  const double start_b = b.report["mission"]["started_s"].get<double>();
-  auto simTime = [](const nlohmann::json& sample, double start) {
-    return std::round((start + sample[0].get<double>()) * 1000.0) / 1000.0;   // ms: odometry comes every 20 ms
-  };
-  // From the later of the two second samples (the first one of a bin may differ) on.
-  const double from = std::max(simTime(ta[1], start_a), simTime(tb[1], start_b));
-  std::size_t ia = 0, ib = 0;
-  while (ia < ta.size() && simTime(ta[ia], start_a) < from) ++ia;
-  while (ib < tb.size() && simTime(tb[ib], start_b) < from) ++ib;
-  ASSERT_LE(std::max(ia, ib), 2u) << "the runs' samples start " << std::max(ia, ib) << " samples apart";
-  const std::size_t n = std::min(ta.size() - ia, tb.size() - ib);
-  ASSERT_LE(std::max(ta.size() - ia, tb.size() - ib) - n, 1u) << "more than the last sample differs";
+  ASSERT_EQ(ta.size(), tb.size());
   double moved = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto& sa = ta[ia + k];
-    const auto& sb = tb[ib + k];
-    ASSERT_EQ(simTime(sa, start_a), simTime(sb, start_b)) << "sample " << k << ": sampled at different sim times";
-    for (int f = 1; f <= 4; ++f)
-      ASSERT_EQ(sa[f], sb[f]) << "runs diverge at sim time " << simTime(sa, start_a) << " s (field " << f << ")";
-    if (k > 0) {
-      const auto& prev = ta[ia + k - 1];
-      moved += std::hypot(sa[1].get<double>() - prev[1].get<double>(), sa[2].get<double>() - prev[2].get<double>());
-    }
+  for (std::size_t k = 0; k < ta.size(); ++k) {
+    ASSERT_EQ(ta[k], tb[k]) << "runs diverge at sample " << k << " (t = " << ta[k][0] << " s)";
+    if (k > 0)
+      moved += std::hypot(ta[k][1].get<double>() - ta[k - 1][1].get<double>(), ta[k][2].get<double>() - ta[k - 1][2].get<double>());
   }
   EXPECT_GT(moved, 10.0) << "the vehicle barely moved: the comparison proves little";
 }
