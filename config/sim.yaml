@@ -26,7 +26,7 @@ sim:
     max_range_m: 13.0        # m: no returns beyond
     range_noise_std_m: 0.02  # m, Gaussian
     seed: 11
-    threads: 1               # worker threads per scan, [1, 16]
+    threads: 2               # worker threads per scan, [1, 16]; the scan is the same with any count. In lockstep the other stages wait for it: forest seed 1, first 100 s, 58.0 -> 53.5 s of wall time (medians of 3 interleaved runs each, session 20), CPU the same
   camera:                    # omnidirectional camera as pinhole faces
     enabled: true            # false: no images (geometric observation model only)
     faces: 4                 # hfov = 360/faces deg
@@ -34,7 +34,7 @@ sim:
     height: 1080             # px per face (vertical FoV [-50, 50] deg needs height ~ 1.19 x width... see sim README)
     rate_hz: 2.0             # Hz
     tag_edge_m: 0.4          # m, black-square edge of the tags
-    threads: 1
+    threads: 2               # [1, 16]; the image is the same with any count. Forest seed 1 with the camera, first 40 s: 57.6 -> 42.5 s of wall time (medians of 3 interleaved runs each, session 20)
     shading_step: 2          # surfaces ray cast every N px (tags always per pixel), [1, 8]
   observation:               # the paper's geometric model (ground truth)
     r_good_m: 5.0            # m: target detection range

@@ -97,6 +97,29 @@ TEST(Camera, TagBehindTheCameraOrOccludedIsNotDrawn) {
   EXPECT_EQ(dets[0].id, 137);
 }
 
+// The image does not depend on the thread count (block rows are shaded independently), so a
+// lockstep run gives the same images with any `sim.camera.threads`.
+TEST(Camera, ImageIsTheSameWithAnyThreadCount) {
+  const World w = wallWorld();
+  const std::vector<Target> targets = {{137, Vec3(9.99, 10.0, 2.0), Vec3(-1, 0, 0)}};
+  CameraConfig one;
+  one.threads = 1;
+  CameraConfig three = one;
+  three.threads = 3;
+  const CameraRig a{one}, b{three};
+  const Pose body = Pose::fromYaw(Vec3(6.5, 9.0, 1.7), 0.3);
+  for (int face = 0; face < 2; ++face) {
+    const auto ia = a.renderFace(w.grid, targets, body, face, 7, 2);
+    const auto ib = b.renderFace(w.grid, targets, body, face, 7, 2);
+    EXPECT_EQ(ia.data, ib.data) << "face " << face;
+    std::size_t bright = 0;
+    for (const std::uint8_t v : ia.data) bright += v > 200 ? 1 : 0;
+    if (face == 0) {
+      EXPECT_GT(bright, 100U) << "the tag is not in the image: the comparison proves little";
+    }
+  }
+}
+
 TEST(Camera, ExtrinsicsIntrinsicsAndShading) {
   const CameraRig rig{CameraConfig{}};
   EXPECT_EQ(rig.faceCount(), 4);
