@@ -24,6 +24,7 @@ planner:
     floor_at_lowest_surface: true  # no claim under the top of the lowest occupied cell the sweep met under the sensor: a ground met at grazing incidence is only here and there in the map, and the beams went on under it where it was not (forest seed 1, 466.9 s: claims at -0.68 m, the robot hit the ground at 4.5 m/s)
     occluded_by_map: true       # the map's occupied cells occlude the sweep (ground, bushes, trunks); false: the bare cone
     azimuth_rays: 720           # [8, 7200]: rays per swept pose (0.5 deg)
+    threads: 2                  # [1, 8]: threads of the sweep (the spans are the same with any count); in lockstep the next stage waits for it: forest seed 1, first 100 s, wall 55.7 -> 50.3 s (medians of 3 interleaved runs, session 20), the stage 8.9 -> 6.8 ms wall
     forget_outside_window: false  # true: forget the columns outside the map window. The occluded floor's claims already hold the tops of the obstacles the beams passed, so they are kept (forest seed 1 with it on and the old cone floor: 49 goals abandoned, session 6)
   home_file: ""                 # RETURN_HOME target kept here across restarts (run_sim.sh / companion.sh: <run>/state/planner.home); "" = memory only
   limits:

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace slider::core {
 
@@ -16,12 +17,14 @@ void SeenFloorConfig::validate() const {
   if (!(max_elevation_deg > 0.0 && max_elevation_deg <= 89.0)) bad("max_elevation_deg must be in (0, 89] deg");
   if (!(clearance_m >= -10.0 && clearance_m <= 10.0)) bad("clearance_m must be in [-10, 10] m");
   if (azimuth_rays < 8 || azimuth_rays > 7200) bad("azimuth_rays must be in [8, 7200]");
+  if (threads < 1 || threads > 8) bad("threads must be in [1, 8]");
   if (!(sweep_delay_s >= 0.0 && sweep_delay_s <= 10.0)) bad("sweep_delay_s must be in [0, 10] s");
   if (!(occluder_margin_m >= 0.0 && occluder_margin_m <= 5.0)) bad("occluder_margin_m must be in [0, 5] m");
 }
 
 SeenFloor::SeenFloor(const SeenFloorConfig& cfg) : cfg_(cfg) {
   cfg_.validate();
+  scratch_.resize(static_cast<std::size_t>(cfg_.threads));
   slope_ = std::tan(-cfg_.min_elevation_deg * M_PI / 180.0);
   slope_up_ = std::tan(cfg_.max_elevation_deg * M_PI / 180.0);
 }
@@ -89,9 +92,6 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
   const double r = cfg_.range_m, res = occ.resolution();
   const std::int64_t x0 = column(q.x() - r), y0 = column(q.y() - r);
   const std::int64_t nx = column(q.x() + r) - x0 + 1, ny = column(q.y() + r) - y0 + 1;
-  claim_.assign(static_cast<std::size_t>(nx * ny), -std::numeric_limits<float>::infinity());
-  claim_top_.assign(static_cast<std::size_t>(nx * ny), std::numeric_limits<float>::infinity());
-  shadow_.assign(static_cast<std::size_t>(nx * ny), 0);
   auto at = [&](double x, double y) {
     return static_cast<std::size_t>((column(y) - y0) * nx + (column(x) - x0));
   };
@@ -107,24 +107,29 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
   const auto gx0 = static_cast<std::int64_t>(std::floor((q.x() - r) / res)) - 1;
   const auto gy0 = static_cast<std::int64_t>(std::floor((q.y() - r) / res)) - 1;
   const auto gn = static_cast<std::int64_t>(std::ceil(2.0 * r / res)) + 3;
-  if (column_memo_.size() != static_cast<std::size_t>(gn * gn)) {
-    column_memo_.assign(static_cast<std::size_t>(gn * gn), ColumnMemo{});
-    memo_generation_ = 0;
+  for (SweepScratch& sc : scratch_) {
+    sc.claim.assign(static_cast<std::size_t>(nx * ny), -std::numeric_limits<float>::infinity());
+    sc.claim_top.assign(static_cast<std::size_t>(nx * ny), std::numeric_limits<float>::infinity());
+    sc.shadow.assign(static_cast<std::size_t>(nx * ny), 0);
+    if (sc.memo.size() != static_cast<std::size_t>(gn * gn)) {
+      sc.memo.assign(static_cast<std::size_t>(gn * gn), ColumnMemo{});
+      sc.generation = 0;
+    }
+    if (++sc.generation == 0) {  // wrapped: forget every slot
+      for (auto& m : sc.memo) m.generation = 0;
+      sc.generation = 1;
+    }
+    sc.lowest_below = std::numeric_limits<int>::max();
   }
-  if (++memo_generation_ == 0) {  // wrapped: forget every slot
-    for (auto& m : column_memo_) m.generation = 0;
-    memo_generation_ = 1;
-  }
-  int lowest_below = std::numeric_limits<int>::max();  // the lowest of the columns' highest occupied cells under the sensor
-  auto columnAt = [&](double x, double y) -> const ColumnMemo& {
+  auto columnAt = [&](SweepScratch& sc, double x, double y) -> const ColumnMemo& {
     const auto gx = static_cast<std::int64_t>(std::floor(x / res)) - gx0, gy = static_cast<std::int64_t>(std::floor(y / res)) - gy0;
-    ColumnMemo& m = column_memo_[static_cast<std::size_t>(std::clamp<std::int64_t>(gy, 0, gn - 1) * gn + std::clamp<std::int64_t>(gx, 0, gn - 1))];
-    if (m.generation != memo_generation_) {
-      m.generation = memo_generation_;
+    ColumnMemo& m = sc.memo[static_cast<std::size_t>(std::clamp<std::int64_t>(gy, 0, gn - 1) * gn + std::clamp<std::int64_t>(gx, 0, gn - 1))];
+    if (m.generation != sc.generation) {
+      m.generation = sc.generation;
       const auto below = occ.firstOccupiedInColumn(x, y, static_cast<int>(k_top), k_min);
       const auto above = occ.firstOccupiedInColumn(x, y, static_cast<int>(k_top) + 1, k_max);
       m.below = below ? *below : std::numeric_limits<int>::min();
-      if (below && *below < k_top) lowest_below = std::min(lowest_below, *below);  // one at the sensor's height ends the rays
+      if (below && *below < k_top) sc.lowest_below = std::min(sc.lowest_below, *below);  // one at the sensor's height ends the rays
       m.above = above ? *above : std::numeric_limits<int>::max();
     }
     return m;
@@ -136,68 +141,100 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
     const double d_far = h + reach, d_near = std::max(h - reach, 1e-3);
     return over ? dz / (dz > 0.0 ? d_near : d_far) : dz / (dz >= 0.0 ? d_far : d_near);
   };
-  for (int a = 0; a < cfg_.azimuth_rays; ++a) {
-    const double az = 2.0 * M_PI * (a + 0.5) / cfg_.azimuth_rays;
-    const double dx = std::cos(az), dy = std::sin(az);
-    double t_low = -slope_;     // tan of the lowest beam that has passed over every obstacle so far
-    double t_high = slope_up_;  // tan of the highest beam that has passed under every obstacle so far
-    double behind = -std::numeric_limits<double>::infinity();  // the claims' floor behind the obstacles passed
-    bool ended = false;
-    for (double h = 0.5 * res; h <= r; h += res) {
-      const double x = q.x() + h * dx, y = q.y() + h * dy;
-      const std::size_t i = at(x, y);
-      if (ended) {
-        shadow_[i] = 1;
-        continue;
-      }
-      // The highest occupied cell from the sensor height down to as deep under the lowest beam
-      // as that beam can still descend: a cell at the sensor's height ends the ray (nothing
-      // behind a trunk is claimed), one up to the beam raises the lowest beam to pass a cell over
-      // its top (as the inflation's cell), and behind any of them no claim goes under its top +
-      // occluder_margin_m. A roof is met only at the -7 deg beam's grazing incidence, a return
-      // per square metre or so that seldom makes a cell (2 hits occupy), its wall face at a
-      // steep one: the wall is in the map, the roof beyond it often is not (campus seed 1,
-      // 1364 s: claims from 141 s, 1.1 m over a roof edge at 9.0 m whose wall the map held to
-      // 8.9 m, reached 8.5 m over the roof; the map held none of it).
-      const auto k_low = static_cast<std::int64_t>(std::floor((q.z() + h * t_low) / res));
-      const auto k_deep = cfg_.floor_behind_occluders
-                              ? static_cast<std::int64_t>(std::floor((q.z() + h * t_low - (r - h) * slope_ - margin) / res))
-                              : k_low;
-      const ColumnMemo& col = columnAt(x, y);
-      if (col.below >= std::min(k_deep, k_top)) {  // the highest occupied cell in [min(k_deep, k_top), k_top]
-        const std::int64_t k = col.below;
-        if (k == k_top) ended = true;
-        else {
-          if (k >= k_low) t_low = std::max(t_low, clearing(static_cast<double>(k + 2) * res - q.z(), h, true));
-          if (cfg_.floor_behind_occluders) behind = std::max(behind, static_cast<double>(k + 1) * res + margin);
+  auto sweepRays = [&](SweepScratch& sc, int a_begin, int a_end) {
+    std::vector<float>& claim = sc.claim;
+    std::vector<float>& claim_top = sc.claim_top;
+    std::vector<std::uint8_t>& shadow = sc.shadow;
+    for (int a = a_begin; a < a_end; ++a) {
+      const double az = 2.0 * M_PI * (a + 0.5) / cfg_.azimuth_rays;
+      const double dx = std::cos(az), dy = std::sin(az);
+      double t_low = -slope_;     // tan of the lowest beam that has passed over every obstacle so far
+      double t_high = slope_up_;  // tan of the highest beam that has passed under every obstacle so far
+      double behind = -std::numeric_limits<double>::infinity();  // the claims' floor behind the obstacles passed
+      bool ended = false;
+      for (double h = 0.5 * res; h <= r; h += res) {
+        const double x = q.x() + h * dx, y = q.y() + h * dy;
+        const std::size_t i = at(x, y);
+        if (ended) {
+          shadow[i] = 1;
+          continue;
         }
+        // The highest occupied cell from the sensor height down to as deep under the lowest beam
+        // as that beam can still descend: a cell at the sensor's height ends the ray (nothing
+        // behind a trunk is claimed), one up to the beam raises the lowest beam to pass a cell over
+        // its top (as the inflation's cell), and behind any of them no claim goes under its top +
+        // occluder_margin_m. A roof is met only at the -7 deg beam's grazing incidence, a return
+        // per square metre or so that seldom makes a cell (2 hits occupy), its wall face at a
+        // steep one: the wall is in the map, the roof beyond it often is not (campus seed 1,
+        // 1364 s: claims from 141 s, 1.1 m over a roof edge at 9.0 m whose wall the map held to
+        // 8.9 m, reached 8.5 m over the roof; the map held none of it).
+        const auto k_low = static_cast<std::int64_t>(std::floor((q.z() + h * t_low) / res));
+        const auto k_deep = cfg_.floor_behind_occluders
+                                ? static_cast<std::int64_t>(std::floor((q.z() + h * t_low - (r - h) * slope_ - margin) / res))
+                                : k_low;
+        const ColumnMemo& col = columnAt(sc, x, y);
+        if (col.below >= std::min(k_deep, k_top)) {  // the highest occupied cell in [min(k_deep, k_top), k_top]
+          const std::int64_t k = col.below;
+          if (k == k_top) ended = true;
+          else {
+            if (k >= k_low) t_low = std::max(t_low, clearing(static_cast<double>(k + 2) * res - q.z(), h, true));
+            if (cfg_.floor_behind_occluders) behind = std::max(behind, static_cast<double>(k + 1) * res + margin);
+          }
+        }
+        // The lowest occupied cell between the sensor height and the highest beam lowers the
+        // highest beam to pass a cell under its bottom: beams do not reach through a crown or a
+        // roof (campus seed 1, 53.9 s: poses under a crown claimed its unseen side up to 15 m).
+        if (!ended && t_high > 0.0) {
+          const auto k_high = static_cast<std::int64_t>(std::floor((q.z() + (h + reach) * t_high) / res));
+          if (k_high > k_top && col.above <= k_high)  // the lowest occupied cell in [k_top + 1, k_high]
+            t_high = std::min(t_high, clearing(static_cast<double>(col.above - 1) * res - q.z(), h, false));
+        }
+        if (ended || t_high < t_low) {  // no beam passes on
+          ended = true;
+          shadow[i] = 1;
+          continue;
+        }
+        claim[i] = std::max(claim[i], static_cast<float>(std::max(q.z() + h * t_low, behind)));
+        const double d_top = t_high >= 0.0 ? std::max(h - reach, 0.0) : h + reach;  // the beam's lowest point over the cell
+        claim_top[i] = std::min(claim_top[i], static_cast<float>(q.z() + d_top * t_high));
       }
-      // The lowest occupied cell between the sensor height and the highest beam lowers the
-      // highest beam to pass a cell under its bottom: beams do not reach through a crown or a
-      // roof (campus seed 1, 53.9 s: poses under a crown claimed its unseen side up to 15 m).
-      if (!ended && t_high > 0.0) {
-        const auto k_high = static_cast<std::int64_t>(std::floor((q.z() + (h + reach) * t_high) / res));
-        if (k_high > k_top && col.above <= k_high)  // the lowest occupied cell in [k_top + 1, k_high]
-          t_high = std::min(t_high, clearing(static_cast<double>(col.above - 1) * res - q.z(), h, false));
+    }
+  };
+  // The rays in contiguous shares, one per thread (the first on this one), then the shares
+  // merged into the first scratch.
+  const int n_threads = static_cast<int>(scratch_.size());
+  const int rays = cfg_.azimuth_rays;
+  if (n_threads == 1) {
+    sweepRays(scratch_[0], 0, rays);
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < n_threads; ++t)
+      pool.emplace_back(sweepRays, std::ref(scratch_[static_cast<std::size_t>(t)]), rays * t / n_threads, rays * (t + 1) / n_threads);
+    sweepRays(scratch_[0], 0, rays / n_threads);
+    for (auto& th : pool) th.join();
+    SweepScratch& all = scratch_[0];
+    for (std::size_t t = 1; t < scratch_.size(); ++t) {
+      const SweepScratch& sc = scratch_[t];
+      for (std::size_t k = 0; k < all.claim.size(); ++k) {
+        all.claim[k] = std::max(all.claim[k], sc.claim[k]);
+        all.claim_top[k] = std::min(all.claim_top[k], sc.claim_top[k]);
+        all.shadow[k] = static_cast<std::uint8_t>(all.shadow[k] | sc.shadow[k]);
       }
-      if (ended || t_high < t_low) {  // no beam passes on
-        ended = true;
-        shadow_[i] = 1;
-        continue;
-      }
-      claim_[i] = std::max(claim_[i], static_cast<float>(std::max(q.z() + h * t_low, behind)));
-      const double d_top = t_high >= 0.0 ? std::max(h - reach, 0.0) : h + reach;  // the beam's lowest point over the cell
-      claim_top_[i] = std::min(claim_top_[i], static_cast<float>(q.z() + d_top * t_high));
+      all.lowest_below = std::min(all.lowest_below, sc.lowest_below);
     }
   }
+  const std::vector<float>& claim = scratch_[0].claim;
+  const std::vector<float>& claim_top = scratch_[0].claim_top;
+  const std::vector<std::uint8_t>& shadow = scratch_[0].shadow;
+  const int lowest_below = scratch_[0].lowest_below;
   const float lowest_surface = cfg_.floor_at_lowest_surface && lowest_below != std::numeric_limits<int>::max()
                                    ? static_cast<float>(static_cast<double>(lowest_below + 1) * res)
                                    : -std::numeric_limits<float>::infinity();
   for (std::int64_t j = 0; j < ny; ++j) {
     for (std::int64_t i = 0; i < nx; ++i) {
       const auto k = static_cast<std::size_t>(j * nx + i);
-      if (shadow_[k] || !std::isfinite(claim_[k]) || !withinRange(x0 + i, y0 + j, q)) continue;
-      merge(slot(x0 + i, y0 + j), std::max(claim_[k], lowest_surface), std::min(claim_top_[k], spanTop(x0 + i, y0 + j, q)));
+      if (shadow[k] || !std::isfinite(claim[k]) || !withinRange(x0 + i, y0 + j, q)) continue;
+      merge(slot(x0 + i, y0 + j), std::max(claim[k], lowest_surface), std::min(claim_top[k], spanTop(x0 + i, y0 + j, q)));
     }
   }
 }
@@ -365,12 +402,19 @@ SeenFloor::Span SeenFloor::spanAt(double x, double y) const {
   return (*last_tile_)[static_cast<std::size_t>((cy - ty * kTile) * kTile + (cx - tx * kTile))];
 }
 
+std::size_t SeenFloor::scratchBytes() const {
+  std::size_t n = 0;
+  for (const SweepScratch& sc : scratch_)
+    n += sc.claim.capacity() * sizeof(float) + sc.claim_top.capacity() * sizeof(float) + sc.shadow.capacity() +
+         sc.memo.capacity() * sizeof(ColumnMemo);
+  return n;
+}
+
 std::size_t SeenFloor::bytes() const {
   // Tile payload + key + hash node overhead (two pointers) + bucket array, and the sweep's
   // scratch (the pose square's claims and the map column answers).
   return tiles_.size() * (sizeof(Tile) + sizeof(std::int64_t) + 2 * sizeof(void*)) + tiles_.bucket_count() * sizeof(void*) +
-         claim_.capacity() * sizeof(float) + claim_top_.capacity() * sizeof(float) + shadow_.capacity() +
-         column_memo_.capacity() * sizeof(ColumnMemo) + box_dx2_.capacity() * sizeof(double) +
+         scratchBytes() + box_dx2_.capacity() * sizeof(double) +
          box_dy2_.capacity() * sizeof(double);
 }
 

@@ -56,6 +56,7 @@ class PlannerNode {
     sf.get("forget_outside_window", forget_outside_window_);
     sf.get("occluded_by_map", floor_occluded_);
     sf.get("azimuth_rays", sf_cfg.azimuth_rays, {8, 7200});
+    sf.get("threads", sf_cfg.threads, {1, 8});
     if (sf_cfg.enabled) seen_floor_.emplace(sf_cfg);
     map_ = core::FlightEnvelopeQuery(replica_, band_min_z_, band_max_z_, seen_floor_ ? &*seen_floor_ : nullptr);
     c.get("home_file", home_file_);

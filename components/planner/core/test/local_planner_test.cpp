@@ -519,6 +519,40 @@ TEST(SeenFloor, TheMapOccludesTheSweep) {
   EXPECT_THROW(core::SeenFloor{c}, std::invalid_argument);
 }
 
+// The occluded sweep gives the same spans with any thread count: each thread sweeps its share
+// of the rays and the shares merge by max / min / or (the planner runs 2).
+TEST(SeenFloor, TheSweepIsTheSameWithAnyThreadCount) {
+  TestGrid g(Vec3(-20, -20, -1), Vec3(20, 20, 6), 0.1);
+  g.addBox(Vec3(-20, -20, 0.0), Vec3(20, 20, 0.05));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-14.0, 14.0), h(0.2, 4.0);
+  for (int k = 0; k < 60; ++k) {  // posts, boxes, a few overhangs
+    const Vec3 c(u(rng), u(rng), 0.0);
+    const double top = h(rng);
+    if (k % 5 == 0) g.addBox(c + Vec3(-1.0, -0.6, top), c + Vec3(1.0, 0.6, top + 0.3));
+    else g.addBox(c + Vec3(-0.2, -0.2, 0.0), c + Vec3(0.2, 0.2, top));
+  }
+  core::SeenFloorConfig one;
+  core::SeenFloorConfig three = one;
+  three.threads = 3;
+  core::SeenFloor a(one), b(three);
+  for (const Vec3& q : {Vec3(0.05, 0.05, 0.93), Vec3(3.2, -1.7, 2.4), Vec3(-4.1, 5.5, 1.2)}) {
+    a.addSensorPose(q, &g);
+    b.addSensorPose(q, &g);
+  }
+  int claimed = 0;
+  for (double x = -19.75; x < 20; x += 0.5)
+    for (double y = -19.75; y < 20; y += 0.5) {
+      ASSERT_EQ(a.floorAt(x, y), b.floorAt(x, y)) << x << " " << y;
+      ASSERT_EQ(a.topAt(x, y), b.topAt(x, y)) << x << " " << y;
+      claimed += std::isfinite(a.floorAt(x, y)) ? 1 : 0;
+    }
+  EXPECT_GT(claimed, 1000);
+  EXPECT_LT(claimed, 80 * 80);  // the obstacles shadow some columns
+  three.threads = 9;
+  EXPECT_THROW(core::SeenFloor{three}, std::invalid_argument);
+}
+
 // A roof the map does not hold behind a wall it does (campus seed 1, 1364 s): the -7 deg beam
 // meets a flat roof at grazing incidence and seldom makes a cell, the wall face below it at a
 // steep one. A sensor 1.1 m over the roof's height passes over the wall's top edge and descends

@@ -70,6 +70,7 @@ struct SeenFloorConfig {
   double max_elevation_deg = 52.0; // (0, 89]: highest beam of the sensor (the span's top; 89: unlimited in practice)
   double clearance_m = 0.3;        // [-10, 10]: how far above the floor the robot centre must stay (< 0: below)
   int azimuth_rays = 720;          // [8, 7200]: rays per pose of the occluded sweep (0.5 deg: 0.11 m apart at 13 m)
+  int threads = 1;                 // [1, 8]: threads of the occluded sweep (the result is the same with any count)
   double sweep_delay_s = 1.0;      // [0, 10]: addPose sweeps a pose's beams this late (the body at once)
   bool floor_behind_occluders = true;  // behind an occupied cell a ray passed over, no claim under its top + occluder_margin_m
   double occluder_margin_m = 0.2;  // [0, 5]
@@ -162,11 +163,6 @@ class SeenFloor {
   SeenFloorConfig cfg_;
   double slope_ = 0.0;     // tan(-min_elevation)
   double slope_up_ = 0.0;  // tan(max_elevation)
-  // Scratch of the occluded sweep: per column of the pose's square, the claim and whether an
-  // ended ray crossed it.
-  std::vector<float> claim_;      // the span's floor
-  std::vector<float> claim_top_;  // the span's top (where the map lowers the highest beam)
-  std::vector<std::uint8_t> shadow_;
   // Per map column of the pose's square (index floor(x / resolution)), this pose's answers:
   // the highest occupied cell at or below the sensor's and the lowest above it (INT_MIN /
   // INT_MAX: none); valid when generation matches (no clearing per pose).
@@ -174,8 +170,19 @@ class SeenFloor {
     int below = 0, above = 0;
     std::uint32_t generation = 0;
   };
-  std::vector<ColumnMemo> column_memo_;
-  std::uint32_t memo_generation_ = 0;
+  // Scratch of the occluded sweep, one per thread (each sweeps its share of the azimuth rays;
+  // the shares are merged by max / min / or, which do not depend on the order): per column of
+  // the pose's square, the claim and whether an ended ray crossed it; the map column answers.
+  struct SweepScratch {
+    std::vector<float> claim;      // the span's floor
+    std::vector<float> claim_top;  // the span's top (where the map lowers the highest beam)
+    std::vector<std::uint8_t> shadow;
+    std::vector<ColumnMemo> memo;
+    std::uint32_t generation = 0;
+    int lowest_below = 0;  // the lowest of the asked columns' highest occupied cells under the sensor
+  };
+  std::vector<SweepScratch> scratch_;
+  [[nodiscard]] std::size_t scratchBytes() const;
   std::unordered_map<std::int64_t, Tile> tiles_;
   std::deque<std::pair<TimeNs, Vec3>> pending_;  // poses of addPose waiting for sweep_delay_s
   // Last tile looked up (queries come in runs along a trajectory).
