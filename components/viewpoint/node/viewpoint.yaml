@@ -19,5 +19,6 @@ viewpoint:
     r_vc_m: 10.0             # m, (0, 100]
     r_nbr_m: 10.0            # m, [0, 100]
     mutual_visibility: true
+  threads: 2                 # [1, 8]: threads generating an update's viewpoints (the same clusters with any count)
   update_period_s: 0.5       # s: empty-delta update when the robot moved
   min_move_m: 1.0            # m

@@ -44,6 +44,7 @@ class ViewpointNode {
     cl.get("r_vc_m", cfg_.r_vc_m, {0.1, 100.0}, "m");
     cl.get("r_nbr_m", cfg_.r_nbr_m, {0.0, 100.0}, "m");
     cl.get("mutual_visibility", cfg_.mutual_visibility);
+    c.get("threads", cfg_.threads, {1, 8});  // the node's map is a GridReplica: const queries from several threads
     c.get("update_period_s", update_period_s_, {0.01, 60.0}, "s");
     c.get("min_move_m", min_move_m_, {0.0, 100.0}, "m");
     cfg_.validate();

@@ -30,6 +30,7 @@ void ViewpointConfig::validate() const {
   require(max_gain_samples >= 1 && max_gain_samples <= 1000000, "max_gain_samples", "must be in [1, 1e6]");
   require(min_gain >= 1 && min_gain <= 1000000, "min_gain", "must be in [1, 1e6]");
   require(viewpoints_per_cluster >= 1 && viewpoints_per_cluster <= 64, "viewpoints_per_cluster", "must be in [1, 64]");
+  require(threads >= 1 && threads <= 8, "threads", "must be in [1, 8]");
   require(mode == ClusteringMode::kIncremental || mode == ClusteringMode::kRecluster, "mode", "unknown clustering mode");
   require(finite(r_vc_m) && r_vc_m > 0.0 && r_vc_m <= 100.0, "r_vc_m", "must be in (0, 100]");
   require(finite(r_nbr_m) && r_nbr_m >= 0.0 && r_nbr_m <= 100.0, "r_nbr_m", "must be in [0, 100]");

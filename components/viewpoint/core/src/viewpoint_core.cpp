@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <thread>
 #include <unordered_set>
 #include <utility>
 
@@ -35,11 +36,34 @@ std::vector<std::uint32_t> ViewpointCore::candidateVcs(const core::Vec3& p) cons
   return out;
 }
 
-void ViewpointCore::generateFor(FcState& st, const core::OccupancyQuery& map, ViewpointUpdateStats& stats) {
-  st.viewpoints = generateViewpoints(st.fc, cfg_, map, &stats.generation);
-  ++stats.clusters_evaluated;
-  stats.viewpoints_generated += st.viewpoints.size();
-  if (st.viewpoints.empty()) ++stats.clusters_without_viewpoint;
+void ViewpointCore::generateFor(const std::vector<FcState*>& fcs, const core::OccupancyQuery& map,
+                                ViewpointUpdateStats& stats) {
+  // Each thread takes every n-th FC with its own counters (a cluster's viewpoints depend on
+  // the cluster and the map alone), then the counters are added up in thread order.
+  const auto n = static_cast<std::size_t>(std::clamp<int>(cfg_.threads, 1, static_cast<int>(std::max<std::size_t>(fcs.size(), 1))));
+  std::vector<GenerationStats> per_thread(n);
+  auto work = [&](std::size_t t) {
+    for (std::size_t i = t; i < fcs.size(); i += n) fcs[i]->viewpoints = generateViewpoints(fcs[i]->fc, cfg_, map, &per_thread[t]);
+  };
+  if (n == 1) {
+    work(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < n; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+  }
+  for (const GenerationStats& g : per_thread) {
+    stats.generation.candidates += g.candidates;
+    stats.generation.in_collision += g.in_collision;
+    stats.generation.low_gain += g.low_gain;
+    stats.generation.visibility_checks += g.visibility_checks;
+  }
+  for (const FcState* st : fcs) {
+    ++stats.clusters_evaluated;
+    stats.viewpoints_generated += st->viewpoints.size();
+    if (st->viewpoints.empty()) ++stats.clusters_without_viewpoint;
+  }
 }
 
 ViewpointCore::Vc& ViewpointCore::createVc(const core::Vec3& seed_w, bool robot_seeded) {
@@ -136,6 +160,7 @@ ViewpointUpdateStats ViewpointCore::update(const core::FrontierClusterDelta& del
     }
   };
   std::map<std::uint32_t, const core::FrontierCluster*> incoming;
+  std::vector<FcState*> to_generate;  // in id order
   for (const core::FrontierCluster& fc : delta.changed) {
     if (!incoming.emplace(fc.id, &fc).second) {
       ++stats.duplicate_ids;
@@ -165,9 +190,10 @@ ViewpointUpdateStats ViewpointCore::update(const core::FrontierClusterDelta& del
       it = fcs_.emplace(id, FcState{*fc, {}}).first;
     }
     it->second.fc.normal_w.normalize();
-    generateFor(it->second, map, stats);
+    to_generate.push_back(&it->second);
     evaluated.insert(id);
   }
+  generateFor(to_generate, map, stats);
   frontier_version_ = delta.version;
 
   // 2. Reset VCs.
@@ -176,12 +202,14 @@ ViewpointUpdateStats ViewpointCore::update(const core::FrontierClusterDelta& del
   const bool recluster = cfg_.mode == ClusteringMode::kRecluster;
   if (recluster) {
     // Star-Searcher style: re-evaluate every FC the map can judge, then start from scratch.
+    std::vector<FcState*> again;
     for (auto& [id, st] : fcs_)
       if (!evaluated.count(id) && map.inWindow(st.fc.centroid_w)) {
-        generateFor(st, map, stats);
+        again.push_back(&st);
         evaluated.insert(id);
         pending.push_back(id);
       }
+    generateFor(again, map, stats);
     for (const auto& [id, vc] : vcs_) to_reset.push_back(id);
   } else {
     for (const auto& [id, vc] : vcs_) {

@@ -98,6 +98,35 @@ TEST(ViewpointCore, IncrementalEqualsFullReclusteringOnStaticScene) {
   expectVcInvariants(set, s.grid, ivc_cfg);
 }
 
+// The viewpoints of an update's clusters are generated on cfg.threads threads; the VC set and
+// the counters are the same with any count, in both clustering modes, batch after batch.
+TEST(ViewpointCore, ThreadsGiveTheSameClusterSet) {
+  Street s;
+  for (const ClusteringMode mode : {ClusteringMode::kIncremental, ClusteringMode::kRecluster}) {
+    ViewpointConfig one;
+    one.mode = mode;
+    ViewpointConfig three = one;
+    three.threads = 3;
+    ViewpointCore a(one), b(three);
+    std::uint64_t version = 0;
+    for (std::size_t i = 0; i < s.fcs.size(); i += 7) {
+      const auto d = s.batch(i, i + 7, ++version);
+      const Vec3 robot(6.0, static_cast<double>(i), 1.5);  // moves along the street: VCs near it are reset
+      const auto sa = a.update(d, robot, s.grid);
+      const auto sb = b.update(d, robot, s.grid);
+      ASSERT_EQ(a.clusterSet(0), b.clusterSet(0)) << "batch " << i / 7;
+      EXPECT_EQ(sa.clusters_evaluated, sb.clusters_evaluated);
+      EXPECT_EQ(sa.viewpoints_generated, sb.viewpoints_generated);
+      EXPECT_EQ(sa.generation.visibility_checks, sb.generation.visibility_checks);
+      EXPECT_EQ(sa.generation.candidates, sb.generation.candidates);
+    }
+    EXPECT_GT(a.clusterSet(0).clusters.size(), 3u);
+  }
+  ViewpointConfig bad;
+  bad.threads = 0;
+  EXPECT_THROW(ViewpointCore{bad}, std::invalid_argument);
+}
+
 TEST(ViewpointCore, ResetsClustersNearTheRobotAndSeedsTheRobotCluster) {
   Street s;
   ViewpointConfig cfg;

@@ -37,6 +37,12 @@ struct ViewpointConfig {
   double r_nbr_m = 10.0;                // VCs centred this close to the robot are reset, m, [0, 100]
   bool mutual_visibility = true;        // a member must see every other member (raw occupancy)
 
+  // --- compute ----------------------------------------------------------------------------
+  // Threads that generate the viewpoints of an update's clusters, [1, 8] (each cluster on one
+  // thread, the results taken in cluster order: the same with any count). Above 1 the map
+  // must answer const queries from several threads at once (map::GridReplica does).
+  int threads = 1;
+
   // Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };

@@ -98,7 +98,8 @@ class ViewpointCore {
   };
   using CellKey = std::int64_t;
 
-  void generateFor(FcState& st, const core::OccupancyQuery& map, ViewpointUpdateStats& stats);
+  // Generates the viewpoints of every listed FC (on cfg.threads threads) and counts them.
+  void generateFor(const std::vector<FcState*>& fcs, const core::OccupancyQuery& map, ViewpointUpdateStats& stats);
   void dissolve(std::uint32_t vc_id, std::vector<std::uint32_t>& pending);
   bool canJoin(const Vc& vc, const core::Viewpoint& vp, const core::OccupancyQuery& map, ViewpointUpdateStats& stats) const;
   void join(Vc& vc, std::uint32_t fc_id, const core::Viewpoint& vp);
