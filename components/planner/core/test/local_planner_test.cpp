@@ -6,6 +6,7 @@
 #include <iostream>
 #include <map>
 #include <random>
+#include <stdexcept>
 
 #include "slider/planner/local_planner.h"
 #include "test_grid.h"
@@ -549,6 +550,21 @@ TEST(SeenFloor, TheSweepIsTheSameWithAnyThreadCount) {
     }
   EXPECT_GT(claimed, 1000);
   EXPECT_LT(claimed, 80 * 80);  // the obstacles shadow some columns
+  // A map query that throws on a worker thread reaches the caller, as with one thread.
+  struct Throwing final : core::OccupancyQuery {
+    double resolution() const override { return 0.1; }
+    bool inWindow(const Vec3&) const override { return true; }
+    bool isOccupied(const Vec3&) const override { return false; }
+    bool isInflated(const Vec3&) const override { return false; }
+    bool lineFree(const Vec3&, const Vec3&, bool) const override { return true; }
+    core::Aabb windowBounds() const override { return {Vec3::Constant(-50), Vec3::Constant(50)}; }
+    std::optional<int> firstOccupiedInColumn(double x, double, int, int) const override {
+      if (x < -5.0) throw std::runtime_error("map gone");  // only the rays towards -x (the second share)
+      return std::nullopt;
+    }
+  } throwing;
+  core::SeenFloor c(three);
+  EXPECT_THROW(c.addSensorPose(Vec3(0.05, 0.05, 1.0), &throwing), std::runtime_error);
   three.threads = 9;
   EXPECT_THROW(core::SeenFloor{three}, std::invalid_argument);
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <set>
 #include <thread>
 #include <unordered_set>
@@ -42,8 +43,13 @@ void ViewpointCore::generateFor(const std::vector<FcState*>& fcs, const core::Oc
   // the cluster and the map alone), then the counters are added up in thread order.
   const auto n = static_cast<std::size_t>(std::clamp<int>(cfg_.threads, 1, static_cast<int>(std::max<std::size_t>(fcs.size(), 1))));
   std::vector<GenerationStats> per_thread(n);
+  std::vector<std::exception_ptr> failed(n);  // a worker's exception, rethrown here as with one thread
   auto work = [&](std::size_t t) {
-    for (std::size_t i = t; i < fcs.size(); i += n) fcs[i]->viewpoints = generateViewpoints(fcs[i]->fc, cfg_, map, &per_thread[t]);
+    try {
+      for (std::size_t i = t; i < fcs.size(); i += n) fcs[i]->viewpoints = generateViewpoints(fcs[i]->fc, cfg_, map, &per_thread[t]);
+    } catch (...) {
+      failed[t] = std::current_exception();
+    }
   };
   if (n == 1) {
     work(0);
@@ -53,6 +59,8 @@ void ViewpointCore::generateFor(const std::vector<FcState*>& fcs, const core::Oc
     work(0);
     for (auto& th : pool) th.join();
   }
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
   for (const GenerationStats& g : per_thread) {
     stats.generation.candidates += g.candidates;
     stats.generation.in_collision += g.in_collision;

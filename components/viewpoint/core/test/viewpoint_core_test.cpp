@@ -3,6 +3,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include "dense_test_grid.h"
 #include "fc_fixtures.h"
@@ -122,6 +123,24 @@ TEST(ViewpointCore, ThreadsGiveTheSameClusterSet) {
     }
     EXPECT_GT(a.clusterSet(0).clusters.size(), 3u);
   }
+  // A map query that throws on a worker thread reaches the caller, as with one thread.
+  struct Throwing final : core::OccupancyQuery {
+    const DenseTestGrid& g;
+    explicit Throwing(const DenseTestGrid& grid) : g(grid) {}
+    double resolution() const override { return g.resolution(); }
+    bool inWindow(const Vec3& p) const override { return g.inWindow(p); }
+    bool isOccupied(const Vec3& p) const override { return g.isOccupied(p); }
+    bool isInflated(const Vec3& p) const override { return g.isInflated(p); }
+    bool lineFree(const Vec3& a, const Vec3& b, bool inflated) const override {
+      if (a.x() > 6.0) throw std::runtime_error("map gone");  // viewpoints of the east wall's clusters only
+      return g.lineFree(a, b, inflated);
+    }
+    core::Aabb windowBounds() const override { return g.windowBounds(); }
+  } throwing(s.grid);
+  ViewpointConfig three;
+  three.threads = 3;
+  ViewpointCore c(three);
+  EXPECT_THROW(c.update(s.batch(0, 12, 1), Vec3(6.0, -40.0, 1.5), throwing), std::runtime_error);
   ViewpointConfig bad;
   bad.threads = 0;
   EXPECT_THROW(ViewpointCore{bad}, std::invalid_argument);
