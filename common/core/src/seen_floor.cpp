@@ -1,12 +1,11 @@
 #include "slider/core/seen_floor.h"
 
 #include "slider/core/occupancy_query.h"
+#include "slider/core/parallel.h"
 
 #include <algorithm>
-#include <exception>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 namespace slider::core {
 
@@ -205,24 +204,10 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
   // merged into the first scratch.
   const int n_threads = static_cast<int>(scratch_.size());
   const int rays = cfg_.azimuth_rays;
-  if (n_threads == 1) {
-    sweepRays(scratch_[0], 0, rays);
-  } else {
-    // A worker's exception (the map's query threw) is rethrown here, as with one thread.
-    std::vector<std::exception_ptr> failed(scratch_.size());
-    auto guarded = [&](int t, int a0, int a1) {
-      try {
-        sweepRays(scratch_[static_cast<std::size_t>(t)], a0, a1);
-      } catch (...) {
-        failed[static_cast<std::size_t>(t)] = std::current_exception();
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < n_threads; ++t) pool.emplace_back(guarded, t, rays * t / n_threads, rays * (t + 1) / n_threads);
-    guarded(0, 0, rays / n_threads);
-    for (auto& th : pool) th.join();
-    for (const auto& e : failed)
-      if (e) std::rethrow_exception(e);
+  core::runOnThreads(n_threads, [&](int t) {
+    sweepRays(scratch_[static_cast<std::size_t>(t)], rays * t / n_threads, rays * (t + 1) / n_threads);
+  });
+  if (n_threads > 1) {
     SweepScratch& all = scratch_[0];
     for (std::size_t t = 1; t < scratch_.size(); ++t) {
       const SweepScratch& sc = scratch_[t];

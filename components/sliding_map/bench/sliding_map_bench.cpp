@@ -207,6 +207,7 @@ json replayReplicas(const std::string& flight_dir) {
   map::GridReplica occupancy(map::ReplicaLayers::kOccupancyOnly);
   std::vector<double> delta_ms, slid_delta_ms, still_delta_ms, keyframe_ms, delta_occ_ms, keyframe_occ_ms, delta_cells, keyframe_cells;
   std::optional<core::MapUpdate> last_keyframe;
+  std::vector<core::MapUpdate> since_keyframe;  // the deltas after it (for the check at the end)
   std::size_t rejected = 0;
   core::TimeNs t_first = 0, t_last = 0;
   bench::MapOdomLogReader::Record rec;
@@ -226,7 +227,12 @@ json replayReplicas(const std::string& flight_dir) {
     (u->keyframe ? keyframe_cells : delta_cells)
         .push_back(static_cast<double>((u->occupied_added.size() + u->occupied_removed.size()) / 3));
     if (!ok || !ok_occ) ++rejected;
-    if (u->keyframe) last_keyframe = *u;
+    if (u->keyframe) {
+      last_keyframe = *u;
+      since_keyframe.clear();
+    } else {
+      since_keyframe.push_back(*u);
+    }
   }
   json j;
   j["flight"] = flight_dir;
@@ -260,13 +266,7 @@ json replayReplicas(const std::string& flight_dir) {
   if (last_keyframe) {
     map::GridReplica fresh;
     fresh.applyUpdate(*last_keyframe);
-    bench::MapOdomLogReader again(flight_dir + "/map_odom.slmo");
-    bool after = false;
-    while (again.next(rec))
-      if (const auto* u = std::get_if<core::MapUpdate>(&rec)) {
-        if (u->seq == last_keyframe->seq) after = true;
-        else if (after) fresh.applyUpdate(*u);
-      }
+    for (const core::MapUpdate& u : since_keyframe) fresh.applyUpdate(u);
     equal = fresh.occupiedCells() == inflated.occupiedCells() && fresh.occupiedCells() == occupancy.occupiedCells();
     const map::OccupancyGrid* a = fresh.grid();
     const map::OccupancyGrid* b = inflated.grid();

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <thread>
+
+#include "slider/core/parallel.h"
 
 extern "C" {
 #include <apriltag/apriltag.h>
@@ -175,15 +176,10 @@ core::CameraImage CameraRig::renderFace(const VoxelWorld& world, const std::vect
     }
   };
   const int block_rows = (H + S - 1) / S;
-  const int threads = std::min(cfg_.threads, block_rows);
-  if (threads <= 1) {
-    for (int bv = 0; bv < block_rows; ++bv) shadeBlockRow(bv);
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t)
-      pool.emplace_back([&, t] { for (int bv = t; bv < block_rows; bv += threads) shadeBlockRow(bv); });
-    for (auto& th : pool) th.join();
-  }
+  const int threads = std::max(1, std::min(cfg_.threads, block_rows));
+  core::runOnThreads(threads, [&](int t) {
+    for (int bv = t; bv < block_rows; bv += threads) shadeBlockRow(bv);
+  });
   return img;
 }
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <thread>
 
+#include "slider/core/parallel.h"
 #include "slider/sim/rng.h"
 
 namespace slider::sim {
@@ -87,15 +87,8 @@ core::LidarScan Lidar::scan(const VoxelWorld& world, const core::Pose& body_pose
       scanRange(world, s.sensor_pose_w, scan_index, c * kChunk, std::min(n, (c + 1) * kChunk), part);
     }
   };
-  const int threads = std::min(cfg_.threads, chunks);
-  if (threads <= 1) {
-    work(0, 1);
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t, threads);
-    work(0, threads);
-    for (auto& th : pool) th.join();
-  }
+  const int threads = std::max(1, std::min(cfg_.threads, chunks));
+  core::runOnThreads(threads, [&](int t) { work(t, threads); });
   std::size_t total = 0;
   for (const auto& p : parts) total += p.size();
   s.xyz_w.reserve(total);

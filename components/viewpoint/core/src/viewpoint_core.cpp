@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <set>
-#include <thread>
 #include <unordered_set>
 #include <utility>
+
+#include "slider/core/parallel.h"
 
 namespace slider::viewpoint {
 
@@ -43,24 +43,10 @@ void ViewpointCore::generateFor(const std::vector<FcState*>& fcs, const core::Oc
   // the cluster and the map alone), then the counters are added up in thread order.
   const auto n = static_cast<std::size_t>(std::clamp<int>(cfg_.threads, 1, static_cast<int>(std::max<std::size_t>(fcs.size(), 1))));
   std::vector<GenerationStats> per_thread(n);
-  std::vector<std::exception_ptr> failed(n);  // a worker's exception, rethrown here as with one thread
-  auto work = [&](std::size_t t) {
-    try {
-      for (std::size_t i = t; i < fcs.size(); i += n) fcs[i]->viewpoints = generateViewpoints(fcs[i]->fc, cfg_, map, &per_thread[t]);
-    } catch (...) {
-      failed[t] = std::current_exception();
-    }
-  };
-  if (n == 1) {
-    work(0);
-  } else {
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < n; ++t) pool.emplace_back(work, t);
-    work(0);
-    for (auto& th : pool) th.join();
-  }
-  for (const auto& e : failed)
-    if (e) std::rethrow_exception(e);
+  core::runOnThreads(static_cast<int>(n), [&](int ti) {
+    const auto t = static_cast<std::size_t>(ti);
+    for (std::size_t i = t; i < fcs.size(); i += n) fcs[i]->viewpoints = generateViewpoints(fcs[i]->fc, cfg_, map, &per_thread[t]);
+  });
   for (const GenerationStats& g : per_thread) {
     stats.generation.candidates += g.candidates;
     stats.generation.in_collision += g.in_collision;
