@@ -55,18 +55,6 @@ SlidingIndex::SlidingIndex(double resolution_m, const Vec3i& size_i, const Vec3i
   half_ = (size_ - Vec3i::Ones()) / 2;
 }
 
-int SlidingIndex::axisIndex(double v) const {
-  constexpr double kFar = 1.0e9;  // far outside any window, well inside int range
-  double f = std::floor(v / res_);
-  if (!(f >= -kFar)) f = -kFar;  // also catches NaN
-  if (f > kFar) f = kFar;
-  return static_cast<int>(f);
-}
-
-Vec3i SlidingIndex::toGlobal(const Vec3& p_w) const {
-  return {axisIndex(p_w.x()), axisIndex(p_w.y()), axisIndex(p_w.z())};
-}
-
 bool SlidingIndex::inWindow(const Vec3& p_w) const {
   return p_w.allFinite() && inWindow(toGlobal(p_w));
 }

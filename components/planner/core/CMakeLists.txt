@@ -3,12 +3,14 @@ slider_add_core(NAME planner_core SOURCES
   src/atsp.cpp
   src/graph_paths.cpp
   src/target_selector.cpp
+  src/banded_lu.cpp
   src/min_jerk.cpp
   src/local_planner.cpp
   src/planner.cpp)
 
 slider_add_test(NAME planner_core_test LABEL unit SOURCES
   test/atsp_test.cpp
+  test/banded_lu_test.cpp
   test/target_selector_test.cpp
   test/local_planner_test.cpp
   test/planner_test.cpp

@@ -156,10 +156,11 @@ Peaks peaks(const std::vector<PolyPiece>& pcs, double dt) {
 
 Vec3 pieceEval(const PolyPiece& pc, double t, int deriv) {
   Vec3 r = Vec3::Zero();
-  for (int j = deriv; j < 6; ++j) {
+  double tp = 1.0;  // t^(j - deriv)
+  for (int j = deriv; j < 6; ++j, tp *= t) {
     double c = 1.0;
     for (int m = 0; m < deriv; ++m) c *= static_cast<double>(j - m);
-    r += pc.coeffs.col(j) * (c * std::pow(t, j - deriv));
+    r += pc.coeffs.col(j) * (c * tp);
   }
   return r;
 }

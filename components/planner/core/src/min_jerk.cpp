@@ -20,42 +20,37 @@ double powDerivative(int j, int k, double t) {
 }
 }  // namespace
 
-MinJerkSystem::MinJerkSystem(int pieces) : M_(pieces) {
+namespace {
+int checkedPieces(int pieces) {
   if (pieces < 1) throw std::invalid_argument("MinJerkSystem: need at least one piece");
+  return pieces;
 }
+}  // namespace
+
+MinJerkSystem::MinJerkSystem(int pieces) : M_(checkedPieces(pieces)), lu_(6 * M_, kLower, kUpper) {}
 
 bool MinJerkSystem::factorize(const std::vector<double>& T) {
   if (static_cast<int>(T.size()) != M_) throw std::invalid_argument("MinJerkSystem::factorize: one duration per piece");
-  const int N = 6 * M_;
-  std::vector<Eigen::Triplet<double>> A;
-  A.reserve(static_cast<std::size_t>(N) * 12);
-  // Every structural entry is kept (zeros too), so the pattern analysed once stays valid.
-  auto add = [&](int r, int c, double v) { A.emplace_back(r, c, v); };
+  lu_.setZero();
+  // Row r's entries: start rows on the diagonal; an inner waypoint's position row (r = 6i+3)
+  // on piece i's columns r-3..r+2; its continuity row of derivative k (r = 6i+4+k) on piece
+  // i's columns 6i+k..6i+5 (r-4..r+1-k) and piece i+1's column 6(i+1)+k (r+2); the end rows
+  // on the last piece's columns r-3..r+2-k. Hence the bandwidths 4 and 2.
   int row = 0;
-  for (int k = 0; k < 3; ++k) add(row++, k, powDerivative(k, k, 0.0));
+  for (int k = 0; k < 3; ++k, ++row) lu_.at(row, k) = powDerivative(k, k, 0.0);
   for (int i = 0; i + 1 < M_; ++i) {
     const double Ti = T[static_cast<std::size_t>(i)];
-    for (int j = 0; j < 6; ++j) add(row, 6 * i + j, powDerivative(j, 0, Ti));
+    for (int j = 0; j < 6; ++j) lu_.at(row, 6 * i + j) = powDerivative(j, 0, Ti);
     ++row;
-    for (int k = 0; k <= 4; ++k) {
-      for (int j = 0; j < 6; ++j) add(row, 6 * i + j, powDerivative(j, k, Ti));
-      for (int j = 0; j < 6; ++j) add(row, 6 * (i + 1) + j, -powDerivative(j, k, 0.0));
-      ++row;
+    for (int k = 0; k <= 4; ++k, ++row) {
+      for (int j = k; j < 6; ++j) lu_.at(row, 6 * i + j) = powDerivative(j, k, Ti);
+      lu_.at(row, 6 * (i + 1) + k) = -powDerivative(k, k, 0.0);
     }
   }
   const double Te = T.back();
-  for (int k = 0; k < 3; ++k) {
-    for (int j = 0; j < 6; ++j) add(row, 6 * (M_ - 1) + j, powDerivative(j, k, Te));
-    ++row;
-  }
-  A_.resize(N, N);
-  A_.setFromTriplets(A.begin(), A.end());
-  if (!analysed_) {
-    lu_.analyzePattern(A_);
-    analysed_ = true;
-  }
-  lu_.factorize(A_);
-  return lu_.info() == Eigen::Success;
+  for (int k = 0; k < 3; ++k, ++row)
+    for (int j = k; j < 6; ++j) lu_.at(row, 6 * (M_ - 1) + j) = powDerivative(j, k, Te);
+  return lu_.factorize();
 }
 
 Eigen::MatrixXd MinJerkSystem::rhs(const std::vector<Vec3>& w, const Vec3& v0, const Vec3& a0, const Vec3& v1,
@@ -126,11 +121,13 @@ class CorridorCost {
     for (int i = 0; i < M; ++i) {
       const double Ti = T[static_cast<std::size_t>(i)];
       const auto ci = c.middleRows(6 * i, 6);  // 6 x 3
+      double Tpow[6] = {1.0, Ti, 0, 0, 0, 0};
+      for (int e = 2; e < 6; ++e) Tpow[e] = Tpow[e - 1] * Ti;
       // Jerk integral: sum_{j,l} (c_j . c_l) alpha_j alpha_l T^(j+l-5) / (j+l-5).
       for (int j = 3; j < 6; ++j)
         for (int l = 3; l < 6; ++l) {
           const int e = j + l - 5;
-          const double q = kAlpha[j] * kAlpha[l] * std::pow(Ti, e) / e;
+          const double q = kAlpha[j] * kAlpha[l] * Tpow[e] / e;
           J += q * ci.row(j).dot(ci.row(l));
           G.row(6 * i + j) += 2.0 * q * ci.row(l);
         }

@@ -25,6 +25,7 @@
 //
 //   Memory slot: address = (idx_l.x * s_y + idx_l.y) * s_z + idx_l.z  (z fastest).
 //   Window bounds in metres: [(c - h) * res, (c + h + 1) * res) per axis.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -84,9 +85,18 @@ class SlidingIndex {
 
   // floor(p / res) per axis. Non-finite or huge coordinates map to an index far outside
   // any window (never UB).
-  [[nodiscard]] Vec3i toGlobal(const Vec3& p_w) const;
+  // Inline: every ray cell, box-lattice sample and replica query starts here.
+  [[nodiscard]] Vec3i toGlobal(const Vec3& p_w) const {
+    return {axisIndex(p_w.x()), axisIndex(p_w.y()), axisIndex(p_w.z())};
+  }
   // One axis of toGlobal: floor(v / resolution), clamped far outside any window (NaN too).
-  [[nodiscard]] int axisIndex(double v) const;
+  [[nodiscard]] int axisIndex(double v) const {
+    constexpr double kFar = 1.0e9;  // far outside any window, well inside int range
+    double f = std::floor(v / res_);
+    if (!(f >= -kFar)) f = -kFar;  // also catches NaN
+    if (f > kFar) f = kFar;
+    return static_cast<int>(f);
+  }
   [[nodiscard]] Vec3 cellCenter(const Vec3i& idx_g) const {
     return (idx_g.cast<double>().array() + 0.5).matrix() * res_;
   }

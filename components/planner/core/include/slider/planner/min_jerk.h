@@ -4,11 +4,11 @@
 // optimisation that moves the inner waypoints inside their corridor boxes and trades the
 // durations against jerk under soft speed / acceleration / box penalties.
 #include <Eigen/Dense>
-#include <Eigen/Sparse>
 #include <vector>
 
 #include "slider/core/geometry.h"
 #include "slider/core/trajectory.h"
+#include "slider/planner/banded_lu.h"
 
 namespace slider::planner {
 
@@ -25,7 +25,8 @@ std::vector<core::PolyPiece> solveMinJerk(const std::vector<Vec3>& w, const std:
 // durations; solves with A and with its transpose (for gradients through the system).
 // Rows: 0..2 start p, v, a; for inner waypoint m = 1..M-1 the row positionRow(m) (position of
 // piece m-1 at its end) and five continuity rows (derivatives 0..4); the last three rows the
-// end p, v, a of piece M-1. Column 6i+j is piece i's coefficient of t^j.
+// end p, v, a of piece M-1. Column 6i+j is piece i's coefficient of t^j. In this order every
+// entry lies within 4 columns left and 2 right of the diagonal: a banded LU factorises it.
 class MinJerkSystem {
  public:
   explicit MinJerkSystem(int pieces);
@@ -33,16 +34,21 @@ class MinJerkSystem {
   bool factorize(const std::vector<double>& T);
   [[nodiscard]] Eigen::MatrixXd rhs(const std::vector<Vec3>& w, const Vec3& v0, const Vec3& a0, const Vec3& v1,
                                     const Vec3& a1) const;
-  [[nodiscard]] Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const { return lu_.solve(b); }
-  [[nodiscard]] Eigen::MatrixXd solveTransposed(const Eigen::MatrixXd& g) { return lu_.transpose().solve(g); }
+  [[nodiscard]] Eigen::MatrixXd solve(Eigen::MatrixXd b) const {
+    lu_.solve(b);
+    return b;
+  }
+  [[nodiscard]] Eigen::MatrixXd solveTransposed(Eigen::MatrixXd g) const {
+    lu_.solveTransposed(g);
+    return g;
+  }
   [[nodiscard]] static int positionRow(int m) { return 3 + 6 * (m - 1); }
   [[nodiscard]] int pieces() const { return M_; }
 
  private:
+  static constexpr int kLower = 4, kUpper = 2;  // the bandwidths of A (see factorize)
   int M_;
-  Eigen::SparseMatrix<double> A_;
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu_;
-  bool analysed_ = false;
+  BandedLu lu_;
 };
 
 struct CorridorOptConfig {
