@@ -57,39 +57,47 @@ std::optional<std::string> checkCluster(const core::FrontierCluster& fc) {
 }
 
 std::uint32_t observableVoxels(const core::FrontierCluster& fc, const core::Vec3& p, const ViewpointConfig& cfg,
-                               const core::OccupancyQuery& map, bool upper_bound_only, std::size_t* visibility_checks) {
+                               const core::OccupancyQuery& map, bool upper_bound_only, std::size_t* visibility_checks,
+                               std::uint32_t stop_below) {
   const std::size_t n = fc.size();
   if (n == 0) return 0;
   const std::size_t stride = std::max<std::size_t>(1, (n + cfg.max_gain_samples - 1) / cfg.max_gain_samples);
   const bool has_normals = fc.normals_w.size() == fc.voxels_w.size();
   const double r2 = cfg.camera_range_m * cfg.camera_range_m;
   const double tan_min = std::tan(cfg.fov_min_deg * kDegToRad), tan_max = std::tan(cfg.fov_max_deg * kDegToRad);
-  std::size_t sampled = 0, visible = 0;
+  const std::size_t sampled = (n + stride - 1) / stride;
+  auto scaled = [&](std::size_t visible) {
+    return static_cast<std::uint32_t>(std::lround(static_cast<double>(visible) * static_cast<double>(n) /
+                                                  static_cast<double>(sampled)));
+  };
+  // The sampled voxels in range, in the vertical FoV and facing p (at most max_gain_samples).
+  thread_local std::vector<std::size_t> in_view;  // (each generation thread its own)
+  in_view.clear();
   for (std::size_t i = 0; i < n; i += stride) {
-    ++sampled;
-    const core::Vec3 v = voxelAt(fc.voxels_w, i);
-    const core::Vec3 d = v - p;
+    const core::Vec3 d = voxelAt(fc.voxels_w, i) - p;
     if (d.squaredNorm() > r2) continue;
     const double horiz = std::hypot(d.x(), d.y());
     if (d.z() < tan_min * horiz || d.z() > tan_max * horiz) continue;  // outside vertical FoV
-    if (cfg.require_facing && has_normals) {
-      const core::Vec3 nv = voxelAt(fc.normals_w, i);
-      if (nv.dot(-d) <= 0.0) continue;  // seen from behind
-    }
-    if (!upper_bound_only) {
-      // The voxel is an occupied surface cell: test the ray up to the free cell in front of it
-      // (one cell out along its normal), else a ray entering the surface layer through a
-      // neighbouring surface cell would count as occluded.
-      const core::Vec3 target = has_normals ? core::Vec3(v + map.resolution() * voxelAt(fc.normals_w, i))
-                                            : core::Vec3(v - map.resolution() * d.normalized());
-      if (visibility_checks) ++*visibility_checks;
-      if (!map.lineFree(p, target, false)) continue;
-    }
-    ++visible;
+    if (cfg.require_facing && has_normals && voxelAt(fc.normals_w, i).dot(-d) <= 0.0) continue;  // seen from behind
+    in_view.push_back(i);
   }
-  if (visible == 0) return 0;
-  return static_cast<std::uint32_t>(std::lround(static_cast<double>(visible) * static_cast<double>(n) /
-                                                static_cast<double>(sampled)));
+  const std::size_t viewable = in_view.size();
+  if (upper_bound_only || viewable == 0) return scaled(viewable);
+  std::size_t visible = 0;
+  for (std::size_t k = 0; k < viewable; ++k) {
+    // Every voxel left visible could not reach stop_below: the gain is out of the running.
+    if (stop_below > 0 && scaled(visible + (viewable - k)) < stop_below) return scaled(visible);
+    const std::size_t i = in_view[k];
+    const core::Vec3 v = voxelAt(fc.voxels_w, i);
+    // The voxel is an occupied surface cell: test the ray up to the free cell in front of it
+    // (one cell out along its normal), else a ray entering the surface layer through a
+    // neighbouring surface cell would count as occluded.
+    const core::Vec3 target = has_normals ? core::Vec3(v + map.resolution() * voxelAt(fc.normals_w, i))
+                                          : core::Vec3(v - map.resolution() * (v - p).normalized());
+    if (visibility_checks) ++*visibility_checks;
+    if (map.lineFree(p, target, false)) ++visible;
+  }
+  return scaled(visible);
 }
 
 std::vector<core::Viewpoint> generateViewpoints(const core::FrontierCluster& fc, const ViewpointConfig& cfg,
@@ -122,7 +130,14 @@ std::vector<core::Viewpoint> generateViewpoints(const core::FrontierCluster& fc,
   const std::size_t k = cfg.viewpoints_per_cluster;
   for (const Cand& c : cands) {
     if (best.size() >= k && c.bound <= best.back().first.gain) break;
-    const std::uint32_t gain = observableVoxels(fc, c.p, cfg, map, false, &st.visibility_checks);
+    // With k viewpoints kept, a gain under the k-th's can only be dropped again: its rays stop
+    // as soon as it cannot reach it (the same k best).
+    const std::uint32_t must_reach = best.size() >= k ? best.back().first.gain : 0;
+    const std::uint32_t gain = observableVoxels(fc, c.p, cfg, map, false, &st.visibility_checks, must_reach);
+    if (gain < must_reach) {
+      ++st.outranked;
+      continue;
+    }
     if (gain < cfg.min_gain) {
       ++st.low_gain;
       continue;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "dense_test_grid.h"
 #include "fc_fixtures.h"
@@ -142,5 +143,63 @@ TEST(GenerateViewpoints, GainCountsOnlyVisibleFacingVoxelsInRangeAndFov) {
   EXPECT_EQ(observableVoxels(fc, Vec3(3.0, 0.0, 1.5), cfg, grid, true), fc.size()) << "upper bound ignores occlusion";
 }
 
+// stop_below: the exact gain whenever it reaches stop_below, else something under it, found
+// with fewer rays; generation uses it against the k-th best and keeps the same viewpoints.
+TEST(GenerateViewpoints, RaysStopOnceTheGainCannotReachTheKthBest) {
+  DenseTestGrid grid(Vec3(-2, -6, 0), Vec3(12, 6, 5), 0.1, 0.3);
+  grid.addBox(Vec3(5.0, -6, 0), Vec3(5.2, 6, 5));
+  core::FrontierCluster fc = wallPatch(1, 0, 5.05, -1.0, 1.0, 1.0, 2.0, -1);
+  grid.addBox(Vec3(3.5, 0.0, 0), Vec3(3.7, 2, 5));  // hides the patch's y > 0 half from x = 3
+  ViewpointConfig cfg;
+  cfg.max_gain_samples = 100000;
+  const Vec3 p(3.0, 0.0, 1.5);
+  std::size_t full_checks = 0;
+  const std::uint32_t g = observableVoxels(fc, p, cfg, grid, false, &full_checks);
+  ASSERT_GT(g, 0u);
+  ASSERT_LT(g, fc.size());
+  std::size_t checks = 0;
+  EXPECT_EQ(observableVoxels(fc, p, cfg, grid, false, &checks, g), g) << "reaches stop_below: exact";
+  EXPECT_EQ(checks, full_checks);
+  checks = 0;
+  EXPECT_LT(observableVoxels(fc, p, cfg, grid, false, &checks, g + 1), g + 1);
+  EXPECT_LE(checks, full_checks);
+  checks = 0;
+  EXPECT_LT(observableVoxels(fc, p, cfg, grid, false, &checks, static_cast<std::uint32_t>(fc.size())), fc.size());
+  EXPECT_LT(checks, full_checks) << "stops at the first hidden voxel";
+
+  // Generation among seeded thin pillars in front of the wall: some candidates with a high
+  // bound see little, the rays stop for them; the viewpoints still hold their exact gains.
+  cfg.max_gain_samples = 32;
+  std::size_t outranked = 0;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(1.0, 4.6), uy(-4.0, 4.0);
+  for (int scene = 0; scene < 10; ++scene) {
+    DenseTestGrid pillars(Vec3(-2, -6, 0), Vec3(12, 6, 5), 0.1, 0.3);
+    pillars.addBox(Vec3(5.0, -6, 0), Vec3(5.2, 6, 5));
+    for (int k = 0; k < 12; ++k) {
+      const double x = ux(rng), y = uy(rng);
+      pillars.addBox(Vec3(x, y, 0), Vec3(x + 0.1, y + 0.1, 5));
+    }
+    GenerationStats st;
+    const auto vps = generateViewpoints(fc, cfg, pillars, &st);
+    outranked += st.outranked;
+    // Reference: every candidate kept (more slots than the template has), best first.
+    ViewpointConfig all = cfg;
+    all.viewpoints_per_cluster = 64;
+    const auto every = generateViewpoints(fc, all, pillars);
+    ASSERT_EQ(vps.size(), std::min(every.size(), cfg.viewpoints_per_cluster)) << "scene " << scene;
+    for (std::size_t i = 0; i < vps.size(); ++i) {
+      EXPECT_EQ(vps[i].position_w, every[i].position_w) << "scene " << scene << " viewpoint " << i;
+      EXPECT_EQ(vps[i].gain, every[i].gain) << "scene " << scene << " viewpoint " << i;
+    }
+    for (std::size_t i = 0; i < vps.size(); ++i) {
+      EXPECT_EQ(vps[i].gain, observableVoxels(fc, vps[i].position_w, cfg, pillars, false)) << "scene " << scene;
+      if (i > 0) {
+        EXPECT_GE(vps[i - 1].gain, vps[i].gain) << "scene " << scene;
+      }
+    }
+  }
+  EXPECT_GT(outranked, 0u);
+}
 }  // namespace
 }  // namespace slider::viewpoint
