@@ -72,6 +72,12 @@ participants=$(IFS=,; echo "${lockstep_members[*]}")
 run_id=${run_id//[:\/]/_}
 run_dir="$out/$run_id"
 logdir="$run_dir/logs"
+# A run folder is one run's: the frontier and planner resume from its state/ (a supervisor
+# restart within the run), so a second run there would start from the first one's frontier
+# clusters and pose history, and mix its logs into the first one's.
+if [ -d "$run_dir" ] && [ -n "$(ls -A "$run_dir" 2>/dev/null)" ]; then
+  die "run folder $run_dir already exists (a new run would resume its state/); use another --run-id or remove it"
+fi
 mkdir -p "$logdir" || die "cannot create $logdir"
 domain=$(claim_domain "$domain") || exit 2
 export SLIDER_DOMAIN=$domain

@@ -24,6 +24,12 @@ while [ $# -gt 0 ]; do
     *) echo "bench_paper: unknown option $1" >&2; exit 2 ;;
   esac
 done
+for w in $worlds; do for m in $methods; do for s in $seeds; do
+  if [ -e "$out/$w-$m-s$s" ]; then
+    echo "bench_paper: error: $out/$w-$m-s$s already exists (run_sim.sh refuses a used run folder); use another --out" >&2
+    exit 2
+  fi
+done; done; done
 bash scripts/build.sh >/dev/null
 mkdir -p "$out"
 runs=()

@@ -129,5 +129,25 @@ TEST(MissionQuick, AMissingPlannerAbortsTheMission) {
   EXPECT_EQ(m.restarts.find("ground_station"), std::string::npos) << m.restarts;
 }
 
+// A run folder is one run's: run_sim.sh refuses one that holds anything (its state/ would be
+// resumed: the frontier's clusters and pose history of the earlier run), starts nothing and
+// leaves the folder as it was.
+TEST(MissionQuick, AUsedRunFolderIsRefused) {
+  const std::string out = tempDir("slider_mission_used");
+  std::filesystem::create_directories(out + "/quick/state");
+  { std::ofstream(out + "/quick/state/frontier.fcrec") << "earlier run"; }
+  auto env = ddsEnv(0);
+  env.erase("SLIDER_DOMAIN");
+  env["SLIDER_BIN_DIR"] = binDir();
+  Process run = Process::spawn({sourceDir() + "/launch_scripts/run_sim.sh", "--world", "forest", "--out", out,
+                                "--run-id", "quick", "--no-camera", "--time-limit", "5"},
+                               env, out + "/run_sim.log");
+  EXPECT_EQ(run.wait(std::chrono::seconds(60)), 2);
+  const std::string log = readFile(out + "/run_sim.log");
+  EXPECT_NE(log.find("run folder " + out + "/quick already exists"), std::string::npos) << log;
+  EXPECT_EQ(readFile(out + "/quick/state/frontier.fcrec"), "earlier run");
+  EXPECT_FALSE(std::filesystem::exists(out + "/quick/logs"));
+}
+
 }  // namespace
 }  // namespace slider::test
