@@ -471,19 +471,20 @@ std::string ReportWriter::toMarkdown(const ReportInput& in, const std::vector<st
   for (const bool env_pass : {true, false}) {
     for (const auto& c : m.memory_columns) {
       if (c.env != env_pass) continue;
-      head += " " + cell(c.label) + " |";
+      // append() rather than " " + s + " |": GCC 12 warns falsely (-Wrestrict) on the latter.
+      head.append(" ").append(cell(c.label)).append(" |");
       sep += "---|";
-      row += " " + (c.present ? mb(c.peak_bytes) : std::string("-")) + " |";
+      row.append(" ").append(c.present ? mb(c.peak_bytes) : std::string("-")).append(" |");
     }
     if (env_pass) {
       head += " Env. Total |";
       sep += "---|";
-      row += " " + mb(m.env_total_peak_bytes) + " |";
+      row.append(" ").append(mb(m.env_total_peak_bytes)).append(" |");
     }
   }
   head += " Mem. Total | Proc. RSS Total |";
   sep += "---|---|";
-  row += " " + mb(m.mem_total_peak_bytes) + " | " + mb(m.process_rss_total_peak_bytes, 1) + " |";
+  row.append(" ").append(mb(m.mem_total_peak_bytes)).append(" | ").append(mb(m.process_rss_total_peak_bytes, 1)).append(" |");
   o << head << "\n" << sep << "\n" << row << "\n\n";
   o << "Env. Total = sum of the environment-structure columns, Mem. Total = sum of all structure columns (each the "
        "sum of per-structure peaks); Proc. RSS Total = sum of the per-process RSS peaks.\n\n";
