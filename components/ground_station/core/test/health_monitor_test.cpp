@@ -8,9 +8,9 @@ namespace {
 
 core::ComponentStats st(const char* name, std::int32_t pid, core::ComponentState state = core::ComponentState::kRunning) {
   core::ComponentStats s;
-  s.component = name;
+  s.component = std::string(name);  // (GCC 12 warns falsely, -Wrestrict, on assigning a char literal)
   s.pid = pid;
-  s.host = "h";
+  s.host = std::string("h");
   s.state = state;
   return s;
 }
