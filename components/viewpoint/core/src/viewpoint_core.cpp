@@ -51,6 +51,7 @@ void ViewpointCore::generateFor(const std::vector<FcState*>& fcs, const core::Oc
     stats.generation.candidates += g.candidates;
     stats.generation.in_collision += g.in_collision;
     stats.generation.low_gain += g.low_gain;
+    stats.generation.outranked += g.outranked;
     stats.generation.visibility_checks += g.visibility_checks;
   }
   for (const FcState* st : fcs) {

@@ -85,7 +85,7 @@ std::uint32_t observableVoxels(const core::FrontierCluster& fc, const core::Vec3
   if (upper_bound_only || viewable == 0) return scaled(viewable);
   std::size_t visible = 0;
   for (std::size_t k = 0; k < viewable; ++k) {
-    // Every voxel left visible could not reach stop_below: the gain is out of the running.
+    // Even with every voxel left visible the gain would stay under stop_below: out of the running.
     if (stop_below > 0 && scaled(visible + (viewable - k)) < stop_below) return scaled(visible);
     const std::size_t i = in_view[k];
     const core::Vec3 v = voxelAt(fc.voxels_w, i);
