@@ -357,6 +357,7 @@ World worldFromPointCloud(const PointCloud& cloud, const std::string& name, cons
     }
     if (found) break;
   }
+  w.grid.buildSkipDistances();
   return w;
 }
 

@@ -29,7 +29,8 @@ VoxelWorld::VoxelWorld(const Aabb& bounds, double resolution_m) : res_(resolutio
   bnx_ = (nx_ + kBlock - 1) / kBlock;
   bny_ = (ny_ + kBlock - 1) / kBlock;
   bnz_ = (nz_ + kBlock - 1) / kBlock;
-  blocks_.assign(static_cast<std::size_t>(bnx_) * bny_ * bnz_, 0);
+  blocks_.assign(static_cast<std::size_t>(bnx_) * bny_ * bnz_, kMaxSkip);  // all empty
+  skip_current_ = true;
 }
 
 Vec3i VoxelWorld::index(const Vec3& p_w) const {
@@ -53,7 +54,53 @@ void VoxelWorld::set(int ix, int iy, int iz, bool occupied) {
   std::uint64_t& w = words_[wordIndex(ix, iy, iz)];
   w = occupied ? (w | m) : (w & ~m);
   // Blocks stay marked once touched (conservative: a marked block is merely searched).
-  if (occupied) blocks_[(static_cast<std::size_t>(iz / kBlock) * bny_ + iy / kBlock) * bnx_ + ix / kBlock] = 1;
+  if (!occupied) return;
+  const std::size_t bi = (static_cast<std::size_t>(iz / kBlock) * bny_ + iy / kBlock) * bnx_ + ix / kBlock;
+  if (blocks_[bi] != 0) {
+    blocks_[bi] = 0;
+    skip_current_ = false;
+  }
+}
+
+void VoxelWorld::buildSkipDistances() {
+  // Chebyshev distance to the nearest flagged block, capped at kMaxSkip: exact by separable
+  // passes (along x the 1-D distance; along y, then z, d(i) = min_j max(|i - j|, d_prev(j))).
+  // (Distances for rays going up / down apart, ignoring the half-space behind them, saved 3 %
+  // of the forest's cast instructions for twice the memory: not kept.)
+  if (blocks_.empty()) return;
+  const std::size_t n = blocks_.size();
+  std::vector<std::uint8_t> d(n), e(n);
+  constexpr int K = kMaxSkip;
+  auto at = [&](int x, int y, int z) { return (static_cast<std::size_t>(z) * bny_ + y) * bnx_ + x; };
+  for (int z = 0; z < bnz_; ++z)
+    for (int y = 0; y < bny_; ++y) {
+      int run = K;
+      for (int x = 0; x < bnx_; ++x) {
+        run = blocks_[at(x, y, z)] == 0 ? 0 : std::min(K, run + 1);
+        d[at(x, y, z)] = static_cast<std::uint8_t>(run);
+      }
+      run = K;
+      for (int x = bnx_ - 1; x >= 0; --x) {
+        run = d[at(x, y, z)] == 0 ? 0 : std::min(K, run + 1);
+        d[at(x, y, z)] = static_cast<std::uint8_t>(std::min<int>(run, d[at(x, y, z)]));
+      }
+    }
+  // One pass of dst(i) = min_j max(|i - j|, src(j)) along an axis with `count` blocks and index
+  // stride `stride`.
+  auto pass = [&](const std::vector<std::uint8_t>& src, std::vector<std::uint8_t>& dst, int count, std::size_t stride) {
+    for (std::size_t base = 0; base < n; ++base) {
+      const int i = static_cast<int>((base / stride) % static_cast<std::size_t>(count));
+      int best = src[base];
+      for (int s = 1; s < best; ++s) {
+        if (i - s >= 0) best = std::min(best, std::max(s, static_cast<int>(src[base - s * stride])));
+        if (i + s < count) best = std::min(best, std::max(s, static_cast<int>(src[base + s * stride])));
+      }
+      dst[base] = static_cast<std::uint8_t>(best);
+    }
+  };
+  pass(d, e, bny_, static_cast<std::size_t>(bnx_));
+  pass(e, blocks_, bnz_, static_cast<std::size_t>(bnx_) * bny_);
+  skip_current_ = true;
 }
 
 template <class Inside>
@@ -264,11 +311,37 @@ double VoxelWorld::ddaImpl(const Vec3& o, const Vec3& d, double max_range, RayHi
       t_delta[a] = t_max[a] = std::numeric_limits<double>::infinity();
     }
   }
+  double inv_delta[3];
+  for (int a = 0; a < 3; ++a) inv_delta[a] = r.step[a] != 0 ? 1.0 / t_delta[a] : 0.0;
+  const bool skip = skip_current_;
+
   double t_enter = t0;
   int axis = entry_axis;
   for (;;) {
+    const int k = blocks_[(static_cast<std::size_t>(bidx[2]) * bny_ + bidx[1]) * bnx_ + bidx[0]];
+    if (k >= kMinJump && skip) {
+      // Every block within Chebyshev distance k-1 is empty: go to the face of that cube.
+      const int span = k - 1;
+      double tc[3];
+      for (int a = 0; a < 3; ++a) tc[a] = t_max[a] + span * t_delta[a];
+      axis = (tc[0] < tc[1]) ? (tc[0] < tc[2] ? 0 : 2) : (tc[1] < tc[2] ? 1 : 2);
+      const double t_cube = tc[axis];
+      if (t_cube >= t1) return -1.0;
+      for (int a = 0; a < 3; ++a) {
+        if (a == axis || !(t_max[a] < t_cube)) continue;
+        // Block faces crossed on axis a before t_cube (at most span: the cube's extent).
+        const int m = std::min(span, static_cast<int>((t_cube - t_max[a]) * inv_delta[a]) + 1);
+        bidx[a] += m * r.step[a];
+        t_max[a] += m * t_delta[a];
+      }
+      bidx[axis] += k * r.step[axis];
+      if (bidx[axis] < 0 || bidx[axis] >= bn[axis]) return -1.0;
+      t_max[axis] += k * t_delta[axis];
+      t_enter = t_cube;
+      continue;
+    }
     const double t_exit = std::min({t_max[0], t_max[1], t_max[2], t1});
-    if (blocks_[(static_cast<std::size_t>(bidx[2]) * bny_ + bidx[1]) * bnx_ + bidx[0]]) {
+    if (k == 0) {
       int lo[3], hi[3];
       for (int a = 0; a < 3; ++a) {
         lo[a] = bidx[a] * kBlock;

@@ -99,6 +99,7 @@ World makeForest(std::uint64_t seed, double density, double res) {
     w.grid.fillCapsule(c - half, c + half, r);
     ++logs;
   }
+  w.grid.buildSkipDistances();
   return w;
 }
 
@@ -213,6 +214,7 @@ World makeGarage(std::uint64_t seed, double density, double res) {
         g.fillBox(Vec3(x0 + 0.1, y0 + cl * 0.25, ch * 0.55), Vec3(x0 + cw - 0.1, y0 + cl * 0.8, ch));
       }
     }
+  w.grid.buildSkipDistances();
   return w;
 }
 
@@ -296,6 +298,7 @@ World makeCampus(std::uint64_t seed, double density, double res) {
     }
     ++posts;
   }
+  w.grid.buildSkipDistances();
   return w;
 }
 

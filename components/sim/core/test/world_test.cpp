@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "slider/sim/rng.h"
 #include "test_worlds.h"
@@ -79,17 +80,93 @@ TEST(VoxelWorld, RaycastHitsWallFaceExactly) {
   EXPECT_NEAR(ob->point_w.x(), 5.0, 1e-9);
 }
 
-TEST(VoxelWorld, BlockDdaMatchesPlainDda) {
-  const World& w = test::forest();
-  Rng rng(3);
-  int same = 0, n = 20000;
+namespace {
+// Casts from random origins inside the grid (and some from outside) with the block DDA and the
+// plain voxel DDA; returns how many of n disagree (hit vs miss, or distance by > 1e-9 m).
+int castDisagreements(const VoxelWorld& g, std::uint64_t seed, int n, double range) {
+  Rng rng(seed);
+  const Aabb b = g.bounds();
+  int differ = 0;
   for (int i = 0; i < n; ++i) {
-    const Vec3 o(rng.uniform(0, 90), rng.uniform(0, 70), rng.uniform(0.2, 3.8));
+    const Vec3 pad = (i % 10 == 0) ? Vec3::Constant(3.0) : Vec3::Zero();
+    const Vec3 o(rng.uniform(b.min.x() - pad.x(), b.max.x() + pad.x()), rng.uniform(b.min.y() - pad.y(), b.max.y() + pad.y()),
+                 rng.uniform(b.min.z() + 0.15, b.max.z() - 0.15));
     const Vec3 d = Vec3(rng.gaussian(), rng.gaussian(), rng.gaussian()).normalized();
-    const double a = w.grid.raycastDistance(o, d, 20.0), b = w.grid.raycastReference(o, d, 20.0);
-    if ((a < 0 && b < 0) || std::abs(a - b) < 1e-9) ++same;
+    const double a = g.raycastDistance(o, d, range), r = g.raycastReference(o, d, range);
+    if (!((a < 0 && r < 0) || std::abs(a - r) < 1e-9)) ++differ;
   }
-  EXPECT_GE(same, n - n / 1000) << "block DDA disagrees with the plain DDA";
+  return differ;
+}
+
+// A world of a few random boxes: large empty stretches, so casts take long skips.
+VoxelWorld sparseBoxes(std::uint64_t seed) {
+  VoxelWorld g(Aabb{Vec3(0, 0, 0), Vec3(24, 18, 9)}, 0.1);
+  Rng rng(seed);
+  for (int i = 0; i < 25; ++i) {
+    const Vec3 lo(rng.uniform(0, 23), rng.uniform(0, 17), rng.uniform(0, 8));
+    g.fillBox(lo, lo + Vec3(rng.uniform(0.05, 1.0), rng.uniform(0.05, 1.0), rng.uniform(0.05, 1.0)));
+  }
+  return g;
+}
+}  // namespace
+
+TEST(VoxelWorld, BlockDdaMatchesPlainDda) {
+  for (const World* w : {&test::forest(), &test::garage(), &test::campus()}) {
+    ASSERT_TRUE(w->grid.skipDistancesCurrent()) << w->name;
+    EXPECT_LE(castDisagreements(w->grid, 3, 20000, 20.0), 20) << w->name << ": block DDA disagrees with the plain DDA";
+  }
+  VoxelWorld g = sparseBoxes(11);
+  g.buildSkipDistances();
+  EXPECT_LE(castDisagreements(g, 4, 20000, 40.0), 20);
+}
+
+TEST(VoxelWorld, SkipDistancesAreChebyshevDistancesToTheNearestFlaggedBlock) {
+  VoxelWorld g = sparseBoxes(5);
+  EXPECT_FALSE(g.skipDistancesCurrent());  // filled after construction
+  g.buildSkipDistances();
+  ASSERT_TRUE(g.skipDistancesCurrent());
+  const Vec3i bd = g.blockDims();
+  std::vector<Vec3i> flagged;
+  for (int z = 0; z < bd.z(); ++z)
+    for (int y = 0; y < bd.y(); ++y)
+      for (int x = 0; x < bd.x(); ++x)
+        if (g.blockSkip(x, y, z) == 0) flagged.emplace_back(x, y, z);
+  ASSERT_FALSE(flagged.empty());
+  int far = 0;
+  for (int z = 0; z < bd.z(); ++z)
+    for (int y = 0; y < bd.y(); ++y)
+      for (int x = 0; x < bd.x(); ++x) {
+        int best = VoxelWorld::kMaxSkip;
+        for (const Vec3i& f : flagged) best = std::min(best, (f - Vec3i(x, y, z)).cwiseAbs().maxCoeff());
+        ASSERT_EQ(g.blockSkip(x, y, z), best) << "block " << x << "," << y << "," << z;
+        far += best == VoxelWorld::kMaxSkip;
+      }
+  EXPECT_GT(far, 0) << "the scene should have empty space beyond the cap";
+}
+
+TEST(VoxelWorld, AVoxelSetAfterTheSkipDistancesIsStillHit) {
+  // An empty world: every block far from anything. A voxel set afterwards must not be jumped
+  // over: until the distances are rebuilt, casts step block by block.
+  VoxelWorld g(Aabb{Vec3(0, 0, 0), Vec3(30, 30, 10)}, 0.1);
+  ASSERT_TRUE(g.skipDistancesCurrent());
+  const Vec3 o(3.05, 15.05, 5.05), dir(1, 0, 0);
+  EXPECT_LT(g.raycastDistance(o, dir, 40.0), 0.0);
+  g.set(200, 150, 50, true);  // x in [20.0, 20.1)
+  EXPECT_FALSE(g.skipDistancesCurrent());
+  EXPECT_NEAR(g.raycastDistance(o, dir, 40.0), 20.0 - 3.05, 1e-9);
+  EXPECT_EQ(castDisagreements(g, 6, 2000, 40.0), 0);
+  g.buildSkipDistances();
+  EXPECT_NEAR(g.raycastDistance(o, dir, 40.0), 20.0 - 3.05, 1e-9);
+  // Oblique casts aimed at the voxel centre from everywhere in the box.
+  Rng rng(8);
+  const Vec3 c = g.center(Vec3i(200, 150, 50));
+  for (int i = 0; i < 500; ++i) {
+    const Vec3 from(rng.uniform(0.0, 30.0), rng.uniform(0.0, 30.0), rng.uniform(0.0, 10.0));
+    if ((from - c).norm() < 0.2) continue;
+    const double t = g.raycastDistance(from, (c - from).normalized(), 60.0);
+    ASSERT_GE(t, 0.0) << "missed the voxel from " << from.transpose();
+    EXPECT_LE(t, (c - from).norm());
+  }
 }
 
 TEST(VoxelWorld, SphereCollisionAndBoxQuery) {

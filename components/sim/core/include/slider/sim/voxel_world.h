@@ -100,8 +100,21 @@ class VoxelWorld {
   // The same cast without the block acceleration (plain voxel DDA): a reference for tests.
   [[nodiscard]] double raycastReference(const Vec3& origin_w, const Vec3& dir_w, double max_range_m) const;
   // Empty-space skipping: blocks of kBlock^3 voxels flagged when they hold an occupied voxel;
-  // the DDA steps block by block and descends to voxels only in flagged blocks.
+  // the DDA steps block by block and descends to voxels only in flagged blocks. Each empty
+  // block also holds its Chebyshev distance k (in blocks, up to kMaxSkip) to the nearest
+  // flagged one: the cube of (2k-1)^3 blocks around it is empty, so a ray inside it jumps to
+  // the cube's face in one step.
   static constexpr int kBlock = 4;
+  static constexpr int kMaxSkip = 16;
+  // Recomputes the skip distances; until it is called after a change (set / fill*), casts
+  // stay exact but step block by block. The world builders call it when they are done.
+  void buildSkipDistances();
+  [[nodiscard]] bool skipDistancesCurrent() const { return skip_current_; }
+  [[nodiscard]] Vec3i blockDims() const { return {bnx_, bny_, bnz_}; }
+  // 0 for a flagged block, else its skip distance (while not current, > 0 means merely empty).
+  [[nodiscard]] int blockSkip(int bx, int by, int bz) const {
+    return blocks_[(static_cast<std::size_t>(bz) * bny_ + by) * bnx_ + bx];
+  }
 
   [[nodiscard]] std::size_t memoryBytes() const { return words_.capacity() * sizeof(std::uint64_t) + blocks_.capacity(); }
   [[nodiscard]] std::size_t occupiedCount() const;
@@ -123,13 +136,19 @@ class VoxelWorld {
   double dda(const Vec3& o, const Vec3& d, double max_range, RayHit* hit) const;
   double ddaImpl(const Vec3& o, const Vec3& d, double max_range, RayHit* hit, bool use_blocks) const;
 
+  // Smallest skip distance worth a jump (a jump costs about two block steps).
+  static constexpr int kMinJump = 2;
+
   double res_ = 0.1;
   Aabb bounds_;
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::size_t wpr_ = 0;  // 64-bit words per x row
   std::vector<std::uint64_t> words_;
   int bnx_ = 0, bny_ = 0, bnz_ = 0;
-  std::vector<std::uint8_t> blocks_;  // 1 = block holds (or held) an occupied voxel
+  // 0 = block holds (or held) an occupied voxel; k >= 1 = empty, and so is every block within
+  // Chebyshev distance k-1 when skip_current_; otherwise only "empty" is known.
+  std::vector<std::uint8_t> blocks_;
+  bool skip_current_ = false;
 };
 
 }  // namespace slider::sim
