@@ -227,27 +227,55 @@ inline bool OccupancyGrid::walk(const Vec3& a_w, const Vec3& b_w, Visit&& visit)
   }
   double t_enter = t0;
   const std::int64_t max_steps = static_cast<std::int64_t>(index_.size().sum()) + 8;
-  // The ring-buffer slot follows the cell incrementally (no modulo per cell).
+  // The ring-buffer slot and its address follow the cell incrementally (no modulo or address
+  // arithmetic per cell); each axis's step is written out with a constant axis so that the
+  // walk's state stays in registers.
   const Vec3i size = index_.size();
   Vec3i local = index_.toLocal(cell);
-  for (std::int64_t n = 0; n < max_steps; ++n) {
-    if constexpr (std::is_invocable_v<Visit, const Vec3i&, double, std::size_t>) {
-      if (visit(static_cast<const Vec3i&>(cell), t_enter, index_.addressLocal(local))) return true;
-    } else {
-      if (visit(static_cast<const Vec3i&>(cell), t_enter)) return true;
-    }
-    if (cell == end_cell) return false;
-    int m = 0;
-    if (t_max[1] < t_max[m]) m = 1;
-    if (t_max[2] < t_max[m]) m = 2;
-    if (t_max[m] > t1) return false;
+  std::size_t addr = index_.addressLocal(local);
+  const std::size_t stride[3] = {static_cast<std::size_t>(size.y()) * static_cast<std::size_t>(size.z()),
+                                 static_cast<std::size_t>(size.z()), 1};
+  auto advance = [&](auto axis) {  // false: the walk left the window
+    constexpr int m = decltype(axis)::value;
     t_enter = t_max[m];
     cell[m] += step[m];
     t_max[m] += t_delta[m];
     if (cell[m] < win.min[m] || cell[m] > win.max[m]) return false;
     local[m] += step[m];
-    if (local[m] == size[m]) local[m] = 0;
-    else if (local[m] < 0) local[m] = size[m] - 1;
+    if (step[m] > 0) {
+      addr += stride[m];
+      if (local[m] == size[m]) {
+        local[m] = 0;
+        addr -= static_cast<std::size_t>(size[m]) * stride[m];
+      }
+    } else {
+      addr -= stride[m];
+      if (local[m] < 0) {
+        local[m] = size[m] - 1;
+        addr += static_cast<std::size_t>(size[m]) * stride[m];
+      }
+    }
+    return true;
+  };
+  for (std::int64_t n = 0; n < max_steps; ++n) {
+    if constexpr (std::is_invocable_v<Visit, const Vec3i&, double, std::size_t>) {
+      if (visit(static_cast<const Vec3i&>(cell), t_enter, addr)) return true;
+    } else {
+      if (visit(static_cast<const Vec3i&>(cell), t_enter)) return true;
+    }
+    if (cell == end_cell) return false;
+    // The axis of the nearest face (ties: the lowest axis).
+    if (t_max[1] < t_max[0]) {
+      if (t_max[2] < t_max[1]) {
+        if (t_max[2] > t1 || !advance(std::integral_constant<int, 2>{})) return false;
+      } else if (t_max[1] > t1 || !advance(std::integral_constant<int, 1>{})) {
+        return false;
+      }
+    } else if (t_max[2] < t_max[0]) {
+      if (t_max[2] > t1 || !advance(std::integral_constant<int, 2>{})) return false;
+    } else if (t_max[0] > t1 || !advance(std::integral_constant<int, 0>{})) {
+      return false;
+    }
   }
   return false;
 }
