@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace slider::sim {
 
@@ -213,6 +214,18 @@ struct Ray {
   Vec3 o, d, inv;
   int step[3];
 };
+
+// Calls f(std::integral_constant<int, a>) for the runtime axis a in {0, 1, 2}: with a constant
+// axis the DDA's per-axis state stays in registers instead of being indexed in memory.
+template <class F>
+inline decltype(auto) onAxis(int a, F&& f) {
+  if (a == 0) return f(std::integral_constant<int, 0>{});
+  if (a == 1) return f(std::integral_constant<int, 1>{});
+  return f(std::integral_constant<int, 2>{});
+}
+
+// The axis of the nearest face (ties: the higher axis, as the DDAs here always chose).
+inline int nearestAxis(const double t[3]) { return (t[0] < t[1]) ? (t[0] < t[2] ? 0 : 2) : (t[1] < t[2] ? 1 : 2); }
 }  // namespace
 
 // Fine DDA over voxels in the inclusive index box [lo, hi], for t in [ta, tb].
@@ -249,13 +262,18 @@ static inline double fineDda(const Ray& r, double ta, double tb, int axis, const
       }
       return t;
     }
-    axis = (t_max[0] < t_max[1]) ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    t = t_max[axis];
-    if (t > tb) return -1.0;
-    idx[axis] += r.step[axis];
-    if (idx[axis] < lo[axis] || idx[axis] > hi[axis]) return -1.0;
-    t_max[axis] += t_delta[axis];
-    bit += r.step[axis] * stride[axis];
+    axis = nearestAxis(t_max);
+    const bool inside = onAxis(axis, [&](auto ax) {
+      constexpr int a = decltype(ax)::value;
+      t = t_max[a];
+      if (t > tb) return false;
+      idx[a] += r.step[a];
+      if (idx[a] < lo[a] || idx[a] > hi[a]) return false;
+      t_max[a] += t_delta[a];
+      bit += r.step[a] * stride[a];
+      return true;
+    });
+    if (!inside) return -1.0;
   }
 }
 
@@ -324,20 +342,25 @@ double VoxelWorld::ddaImpl(const Vec3& o, const Vec3& d, double max_range, RayHi
       const int span = k - 1;
       double tc[3];
       for (int a = 0; a < 3; ++a) tc[a] = t_max[a] + span * t_delta[a];
-      axis = (tc[0] < tc[1]) ? (tc[0] < tc[2] ? 0 : 2) : (tc[1] < tc[2] ? 1 : 2);
-      const double t_cube = tc[axis];
-      if (t_cube >= t1) return -1.0;
-      for (int a = 0; a < 3; ++a) {
-        if (a == axis || !(t_max[a] < t_cube)) continue;
-        // Block faces crossed on axis a before t_cube (at most span: the cube's extent).
-        const int m = std::min(span, static_cast<int>((t_cube - t_max[a]) * inv_delta[a]) + 1);
-        bidx[a] += m * r.step[a];
-        t_max[a] += m * t_delta[a];
-      }
-      bidx[axis] += k * r.step[axis];
-      if (bidx[axis] < 0 || bidx[axis] >= bn[axis]) return -1.0;
-      t_max[axis] += k * t_delta[axis];
-      t_enter = t_cube;
+      axis = nearestAxis(tc);
+      const bool inside = onAxis(axis, [&](auto ax) {
+        constexpr int e = decltype(ax)::value;
+        const double t_cube = tc[e];
+        if (t_cube >= t1) return false;
+        for (int a = 0; a < 3; ++a) {
+          if (a == e || !(t_max[a] < t_cube)) continue;
+          // Block faces crossed on axis a before t_cube (at most span: the cube's extent).
+          const int m = std::min(span, static_cast<int>((t_cube - t_max[a]) * inv_delta[a]) + 1);
+          bidx[a] += m * r.step[a];
+          t_max[a] += m * t_delta[a];
+        }
+        bidx[e] += k * r.step[e];
+        if (bidx[e] < 0 || bidx[e] >= bn[e]) return false;
+        t_max[e] += k * t_delta[e];
+        t_enter = t_cube;
+        return true;
+      });
+      if (!inside) return -1.0;
       continue;
     }
     const double t_exit = std::min({t_max[0], t_max[1], t_max[2], t1});
@@ -351,11 +374,16 @@ double VoxelWorld::ddaImpl(const Vec3& o, const Vec3& d, double max_range, RayHi
       if (tr >= 0.0) return tr;
     }
     if (t_exit >= t1) return -1.0;
-    axis = (t_max[0] < t_max[1]) ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    t_enter = t_max[axis];
-    bidx[axis] += r.step[axis];
-    if (bidx[axis] < 0 || bidx[axis] >= bn[axis]) return -1.0;
-    t_max[axis] += t_delta[axis];
+    axis = nearestAxis(t_max);
+    const bool inside = onAxis(axis, [&](auto ax) {
+      constexpr int a = decltype(ax)::value;
+      t_enter = t_max[a];
+      bidx[a] += r.step[a];
+      if (bidx[a] < 0 || bidx[a] >= bn[a]) return false;
+      t_max[a] += t_delta[a];
+      return true;
+    });
+    if (!inside) return -1.0;
   }
 }
 
