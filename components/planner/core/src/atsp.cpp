@@ -89,7 +89,9 @@ AtspResult heldKarp(const Eigen::MatrixXd& c) {
 
 class LocalSearch {
  public:
-  LocalSearch(const Eigen::MatrixXd& c, int or_max) : c_(c), or_max_(or_max) {}
+  // ct_: the costs transposed, so that a row of c (costs out of one node) is a contiguous
+  // column as well.
+  LocalSearch(const Eigen::MatrixXd& c, int or_max) : c_(c), ct_(c.transpose()), or_max_(or_max) {}
 
   // Runs 2-opt (reversal cost counted both ways) and Or-opt (both orientations) to a local
   // optimum. Returns the number of improving moves applied.
@@ -109,12 +111,16 @@ class LocalSearch {
  private:
   double cc(int a, int b) const { return c_(a, b); }
 
+  // Cumulative costs forward (F_) and backward (B_) along p, and each edge's cost (E_[k]: p[k]
+  // to p[k + 1]).
   void prefix(const std::vector<int>& p) {
     const std::size_t n = p.size();
     F_.assign(n, 0.0);
     B_.assign(n, 0.0);
+    E_.assign(n, 0.0);
     for (std::size_t k = 1; k < n; ++k) {
-      F_[k] = F_[k - 1] + cc(p[k - 1], p[k]);
+      E_[k - 1] = cc(p[k - 1], p[k]);
+      F_[k] = F_[k - 1] + E_[k - 1];
       B_[k] = B_[k - 1] + cc(p[k], p[k - 1]);
     }
   }
@@ -126,8 +132,8 @@ class LocalSearch {
     for (int i = 1; i < n - 1; ++i) {
       for (int j = i + 1; j < n; ++j) {
         const bool has_next = j < n - 1;
-        const double before = cc(p[i - 1], p[i]) + (F_[j] - F_[i]) + (has_next ? cc(p[j], p[j + 1]) : 0.0);
-        const double after = cc(p[i - 1], p[j]) + (B_[j] - B_[i]) + (has_next ? cc(p[i], p[j + 1]) : 0.0);
+        const double before = E_[i - 1] + (F_[j] - F_[i]) + (has_next ? E_[j] : 0.0);
+        const double after = ct_(p[j], p[i - 1]) + (B_[j] - B_[i]) + (has_next ? ct_(p[j + 1], p[i]) : 0.0);
         if (after < before - kEps) {
           std::reverse(p.begin() + i, p.begin() + j + 1);
           prefix(p);
@@ -177,39 +183,60 @@ class LocalSearch {
         const double fwd_int = F_[e] - F_[i];
         const double rev_int = B_[e] - B_[i];
         const double removal_gain = cc(p[i - 1], s0) + (has_next ? cc(sl, p[e + 1]) - cc(p[i - 1], p[e + 1]) : 0.0);
-        for (int k = 0; k < n; ++k) {
-          if (k >= i - 1 && k <= e) continue;
-          const bool q_next = (k + 1 < n);
-          const int q = p[k];
-          const double base = q_next ? cc(q, p[k + 1]) : 0.0;
-          const double add_fwd = cc(q, s0) + (q_next ? cc(sl, p[k + 1]) : 0.0) - base;
-          const double add_rev = cc(q, sl) + (q_next ? cc(s0, p[k + 1]) : 0.0) - base + (rev_int - fwd_int);
+        // Costs into s0 / sl (columns of c) and out of sl / s0 (columns of ct_), by node.
+        const double* into_s0 = c_.col(s0).data();
+        const double* into_sl = c_.col(sl).data();
+        const double* from_sl = ct_.col(sl).data();
+        const double* from_s0 = ct_.col(s0).data();
+        // The first insertion point k (after p[k]) that gains, in order, outside the segment and
+        // its predecessor [i - 1, e]; the last position (no successor) apart, so the loops have
+        // no branch on it.
+        int found = -1;
+        bool found_rev = false;
+        auto consider = [&](int k, double add_fwd, double add_rev) {
           const bool rev = len > 1 && add_rev < add_fwd;
-          const double add = rev ? add_rev : add_fwd;
-          if (add < removal_gain - kEps) {
-            std::vector<int> seg(p.begin() + i, p.begin() + e + 1);
-            if (rev) std::reverse(seg.begin(), seg.end());
-            std::vector<int> rest;
-            rest.reserve(static_cast<std::size_t>(n));
-            for (int t = 0; t < n; ++t) {
-              if (t >= i && t <= e) continue;
-              rest.push_back(p[t]);
-              if (t == k) rest.insert(rest.end(), seg.begin(), seg.end());
-            }
-            p.swap(rest);
-            prefix(p);
-            any = true;
-            break;
+          if ((rev ? add_rev : add_fwd) < removal_gain - kEps) {
+            found = k;
+            found_rev = rev;
+            return true;
           }
+          return false;
+        };
+        auto scan = [&](int k0, int k1) {  // k in [k0, k1): each with a successor
+          for (int k = k0; k < k1; ++k) {
+            const int q = p[k], q1 = p[k + 1];
+            const double base = E_[k];
+            if (consider(k, into_s0[q] + from_sl[q1] - base, into_sl[q] + from_s0[q1] - base + (rev_int - fwd_int)))
+              return true;
+          }
+          return false;
+        };
+        if (!scan(0, std::min(i - 1, n - 1)) && !scan(e + 1, n - 1) && e < n - 1) {
+          const int q = p[n - 1];
+          consider(n - 1, into_s0[q] + 0.0 - 0.0, into_sl[q] + 0.0 - 0.0 + (rev_int - fwd_int));
         }
+        if (found < 0) continue;
+        std::vector<int> seg(p.begin() + i, p.begin() + e + 1);
+        if (found_rev) std::reverse(seg.begin(), seg.end());
+        std::vector<int> rest;
+        rest.reserve(static_cast<std::size_t>(n));
+        for (int t = 0; t < n; ++t) {
+          if (t >= i && t <= e) continue;
+          rest.push_back(p[t]);
+          if (t == found) rest.insert(rest.end(), seg.begin(), seg.end());
+        }
+        p.swap(rest);
+        prefix(p);
+        any = true;
       }
     }
     return any;
   }
 
   const Eigen::MatrixXd& c_;
+  const Eigen::MatrixXd ct_;
   int or_max_;
-  std::vector<double> F_, B_;
+  std::vector<double> F_, B_, E_;
 };
 
 std::vector<int> nearestNeighbour(const Eigen::MatrixXd& c) {
