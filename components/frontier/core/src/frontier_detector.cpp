@@ -841,6 +841,10 @@ void FrontierDetector::ClusterFrt(FrontierStats& st) {
   // Seeds in order of local planarity (mean normal agreement with the neighbours, like
   // curvature-ordered region growing): a seed inside a face, not on an edge, so that the
   // seed-normal bound separates the faces of a corner.
+  // Each voxel's neighbours (indices into frt_, in the order of offsets), looked up once for
+  // both passes.
+  std::vector<std::uint32_t> nb_begin(frt_.size() + 1, 0), nb;
+  nb.reserve(frt_.size() * 8);
   std::vector<double> agreement(frt_.size(), 0.0);
   for (std::uint32_t i = 0; i < frt_.size(); ++i) {
     const core::Vec3i ci = VoxelGridSpec::unpack(frt_[i].key);
@@ -849,9 +853,11 @@ void FrontierDetector::ClusterFrt(FrontierStats& st) {
     for (const core::Vec3i& o : offsets) {
       const std::int64_t j = lookup(VoxelGridSpec::pack(ci + o));
       if (j < 0) continue;
+      nb.push_back(static_cast<std::uint32_t>(j));
       sum += frt_[i].normal.dot(frt_[static_cast<std::size_t>(j)].normal);
       ++cnt;
     }
+    nb_begin[i + 1] = static_cast<std::uint32_t>(nb.size());
     agreement[i] = cnt > 0 ? sum / cnt + 1e-3 * std::min(cnt, 26) : -1.0;
   }
   std::vector<std::uint32_t> order(frt_.size());
@@ -869,20 +875,19 @@ void FrontierDetector::ClusterFrt(FrontierStats& st) {
     queue.clear();
     queue.push_back(s);
     while (!queue.empty()) {
-      const FrtVoxel& cur = frt_[queue.front()];
+      const std::uint32_t ci = queue.front();
+      const FrtVoxel& cur = frt_[ci];
       queue.pop_front();
       members.push_back(&cur);
-      const core::Vec3i ci = VoxelGridSpec::unpack(cur.key);
-      for (const core::Vec3i& o : offsets) {
-        const std::int64_t j = lookup(VoxelGridSpec::pack(ci + o));
-        if (j < 0 || visited[static_cast<std::size_t>(j)]) continue;
-        const auto ju = static_cast<std::uint32_t>(j);
-        const FrtVoxel& nb = frt_[ju];
-        if (nb.tier != seed.tier) continue;
-        const double d = cfg_.cluster_lambda1 * (cur.center - nb.center).norm() - cfg_.cluster_lambda2 * cur.normal.dot(nb.normal);
+      for (std::uint32_t n = nb_begin[ci]; n < nb_begin[ci + 1]; ++n) {
+        const std::uint32_t ju = nb[n];
+        if (visited[ju]) continue;
+        const FrtVoxel& nbv = frt_[ju];
+        if (nbv.tier != seed.tier) continue;
+        const double d = cfg_.cluster_lambda1 * (cur.center - nbv.center).norm() - cfg_.cluster_lambda2 * cur.normal.dot(nbv.normal);
         if (d > cfg_.cluster_threshold) continue;
-        if (nb.normal.dot(seed.normal) < cos_dev) continue;
-        if ((nb.center - seed.center).squaredNorm() > ext2) continue;
+        if (nbv.normal.dot(seed.normal) < cos_dev) continue;
+        if ((nbv.center - seed.center).squaredNorm() > ext2) continue;
         visited[ju] = 1;
         queue.push_back(ju);
       }
