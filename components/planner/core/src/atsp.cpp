@@ -130,13 +130,17 @@ class LocalSearch {
     constexpr double kEps = 1e-9;
     bool any = false;
     for (int i = 1; i < n - 1; ++i) {
+      // Costs out of p[i - 1] (not moved by a reversal of [i, j]) and out of p[i] (moved).
+      const double* from_prev = ct_.col(p[i - 1]).data();
+      const double* from_i = ct_.col(p[i]).data();
       for (int j = i + 1; j < n; ++j) {
         const bool has_next = j < n - 1;
         const double before = E_[i - 1] + (F_[j] - F_[i]) + (has_next ? E_[j] : 0.0);
-        const double after = ct_(p[j], p[i - 1]) + (B_[j] - B_[i]) + (has_next ? ct_(p[j + 1], p[i]) : 0.0);
+        const double after = from_prev[p[j]] + (B_[j] - B_[i]) + (has_next ? from_i[p[j + 1]] : 0.0);
         if (after < before - kEps) {
           std::reverse(p.begin() + i, p.begin() + j + 1);
           prefix(p);
+          from_i = ct_.col(p[i]).data();
           any = true;
         }
       }
