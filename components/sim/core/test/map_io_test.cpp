@@ -14,8 +14,22 @@ using namespace slider::sim;
 
 namespace {
 
+// The test files live in one directory per test process, removed when the tests end.
+std::filesystem::path tmpDir() {
+  return std::filesystem::temp_directory_path() / ("sim_map_io_" + std::to_string(::getpid()));
+}
+
+class RemoveTmpDir : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(tmpDir(), ec);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveTmpDir = ::testing::AddGlobalTestEnvironment(new RemoveTmpDir);
+
 std::string tmpPath(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("sim_map_io_" + std::to_string(::getpid()));
+  const auto dir = tmpDir();
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }
