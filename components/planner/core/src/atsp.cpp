@@ -215,8 +215,8 @@ class LocalSearch {
           }
           return false;
         };
-        if (!scan(0, std::min(i - 1, n - 1)) && !scan(e + 1, n - 1) && e < n - 1) {
-          const int q = p[n - 1];
+        if (!scan(0, i - 1) && !scan(e + 1, n - 1) && e < n - 1) {
+          const int q = p[n - 1];  // "+ 0.0 - 0.0": the missing successor's terms, as before
           consider(n - 1, into_s0[q] + 0.0 - 0.0, into_sl[q] + 0.0 - 0.0 + (rev_int - fwd_int));
         }
         if (found < 0) continue;
