@@ -136,7 +136,8 @@ class VoxelWorld {
   double dda(const Vec3& o, const Vec3& d, double max_range, RayHit* hit) const;
   double ddaImpl(const Vec3& o, const Vec3& d, double max_range, RayHit* hit, bool use_blocks) const;
 
-  // Smallest skip distance worth a jump (a jump costs about two block steps).
+  // Smallest skip distance that jumps (jumping only from k >= 3 cost more instructions in the
+  // forest, session 22).
   static constexpr int kMinJump = 2;
 
   double res_ = 0.1;
