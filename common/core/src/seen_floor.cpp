@@ -141,6 +141,9 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
     const double d_far = h + reach, d_near = std::max(h - reach, 1e-3);
     return over ? dz / (dz > 0.0 ? d_near : d_far) : dz / (dz >= 0.0 ? d_far : d_near);
   };
+  // level_behind_occluders: the claim behind a cell at the sensor's height, the pose's level.
+  const auto level_lo = static_cast<float>(q.z() - std::max(cfg_.clearance_m, 0.0));
+  const auto level_hi = static_cast<float>(q.z());
   auto sweepRays = [&](SweepScratch& sc, int a_begin, int a_end) {
     std::vector<float>& claim = sc.claim;
     std::vector<float>& claim_top = sc.claim_top;
@@ -151,19 +154,27 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
       double t_low = -slope_;     // tan of the lowest beam that has passed over every obstacle so far
       double t_high = slope_up_;  // tan of the highest beam that has passed under every obstacle so far
       double behind = -std::numeric_limits<double>::infinity();  // the claims' floor behind the obstacles passed
-      bool ended = false;
+      bool ended = false, level = false;
       for (double h = 0.5 * res; h <= r; h += res) {
         const double x = q.x() + h * dx, y = q.y() + h * dy;
         const std::size_t i = at(x, y);
+        auto claimLevel = [&] {
+          claim[i] = std::max(claim[i], level_lo);
+          claim_top[i] = std::min(claim_top[i], level_hi);
+        };
+        if (level) {
+          claimLevel();
+          continue;
+        }
         if (ended) {
           shadow[i] = 1;
           continue;
         }
         // The highest occupied cell from the sensor height down to as deep under the lowest beam
         // as that beam can still descend: a cell at the sensor's height ends the ray (nothing
-        // behind a trunk is claimed), one up to the beam raises the lowest beam to pass a cell over
-        // its top (as the inflation's cell), and behind any of them no claim goes under its top +
-        // occluder_margin_m. A roof is met only at the -7 deg beam's grazing incidence, a return
+        // behind a trunk is claimed; with level_behind_occluders the pose's level), one up to
+        // the beam raises the lowest beam to pass a cell over its top (as the inflation's
+        // cell), and behind any of them no claim goes under its top + occluder_margin_m. A roof is met only at the -7 deg beam's grazing incidence, a return
         // per square metre or so that seldom makes a cell (2 hits occupy), its wall face at a
         // steep one: the wall is in the map, the roof beyond it often is not (campus seed 1,
         // 1364 s: claims from 141 s, 1.1 m over a roof edge at 9.0 m whose wall the map held to
@@ -175,8 +186,14 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
         const ColumnMemo& col = columnAt(sc, x, y);
         if (col.below >= std::min(k_deep, k_top)) {  // the highest occupied cell in [min(k_deep, k_top), k_top]
           const std::int64_t k = col.below;
-          if (k == k_top) ended = true;
-          else {
+          if (k == k_top) {
+            if (cfg_.level_behind_occluders) {
+              level = true;
+              claimLevel();
+              continue;
+            }
+            ended = true;
+          } else {
             if (k >= k_low) t_low = std::max(t_low, clearing(static_cast<double>(k + 2) * res - q.z(), h, true));
             if (cfg_.floor_behind_occluders) behind = std::max(behind, static_cast<double>(k + 1) * res + margin);
           }

@@ -53,6 +53,7 @@ class PlannerNode {
     sf.get("floor_behind_occluders", sf_cfg.floor_behind_occluders);
     sf.get("occluder_margin_m", sf_cfg.occluder_margin_m, {0.0, 5.0}, "m");
     sf.get("floor_at_lowest_surface", sf_cfg.floor_at_lowest_surface);
+    sf.get("level_behind_occluders", sf_cfg.level_behind_occluders);
     sf.get("forget_outside_window", forget_outside_window_);
     sf.get("occluded_by_map", floor_occluded_);
     sf.get("azimuth_rays", sf_cfg.azimuth_rays, {8, 7200});

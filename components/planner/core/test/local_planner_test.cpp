@@ -520,6 +520,42 @@ TEST(SeenFloor, TheMapOccludesTheSweep) {
   EXPECT_THROW(core::SeenFloor{c}, std::invalid_argument);
 }
 
+// level_behind_occluders: behind a cell at the sensor's height (a trunk) a ray claims the
+// pose's level, [z - clearance_m, z]: the robot may pass behind it at the height it looked
+// from, never lower; where no trunk is in the way the claims are those of the default.
+TEST(SeenFloor, BehindATrunkOnlyThePosesLevelIsClaimed) {
+  TestGrid g(Vec3(-20, -20, 0), Vec3(20, 20, 4), 0.1);
+  g.addBox(Vec3(-20, -20, 0.0), Vec3(20, 20, 0.05));
+  g.addBox(Vec3(-0.25, 5.0, 0.0), Vec3(0.25, 5.45, 3.0));  // a pillar taller than the sensor
+  core::SeenFloorConfig c;
+  core::SeenFloor dflt(c);
+  c.level_behind_occluders = true;
+  core::SeenFloor level(c);
+  const Vec3 q(0.05, 0.05, 0.93);
+  dflt.addSensorPose(q, &g);
+  level.addSensorPose(q, &g);
+  ASSERT_TRUE(std::isinf(dflt.floorAt(0.1, 9.2)));
+  EXPECT_FLOAT_EQ(level.floorAt(0.1, 9.2), static_cast<float>(0.93 - c.clearance_m));
+  EXPECT_FLOAT_EQ(level.topAt(0.1, 9.2), 0.93f);
+  EXPECT_TRUE(level.allows(Vec3(0.1, 9.2, 0.95)));          // level, behind the pillar
+  EXPECT_TRUE(level.allows(Vec3(0.1, 9.2, 1.2)));           // the body's bottom at the pose's height
+  EXPECT_FALSE(level.allows(Vec3(0.1, 9.2, 0.85)));         // descending behind it: no
+  EXPECT_FALSE(level.allows(Vec3(0.1, 9.2, 1.3)));          // above the level: not swept either
+  EXPECT_FALSE(dflt.allows(Vec3(0.1, 9.2, 0.95)));
+  // Everywhere else the two sweeps agree.
+  int compared = 0;
+  for (double x = -12; x <= 12; x += 0.5)
+    for (double y = -12; y <= 12; y += 0.5) {
+      const float a = dflt.floorAt(x + 0.25, y + 0.25), b = level.floorAt(x + 0.25, y + 0.25);
+      if (std::isinf(a)) continue;
+      if (x > -2.0 && x < 2.0 && y > 4.0) continue;  // columns some ray behind the pillar crossed
+      EXPECT_FLOAT_EQ(a, b) << x << " " << y;
+      EXPECT_FLOAT_EQ(dflt.topAt(x + 0.25, y + 0.25), level.topAt(x + 0.25, y + 0.25)) << x << " " << y;
+      ++compared;
+    }
+  EXPECT_GT(compared, 1000);
+}
+
 // The occluded sweep gives the same spans with any thread count: each thread sweeps its share
 // of the rays and the shares merge by max / min / or (the planner runs 2).
 TEST(SeenFloor, TheSweepIsTheSameWithAnyThreadCount) {

@@ -14,8 +14,9 @@
 // over it (the ground, a bush, a log, a roof: beyond them the floor is their top plus a cell,
 // not the cone; the cell is the inflation's: campus seed 1, 521 s, the body's bottom sank
 // 0.02 m into a roof whose cells the map held only here and there), an occupied
-// cell at the sensor's height ends the ray (nothing behind a trunk is claimed), and a column
-// crossed by any ended ray is not claimed by that pose at all. A robot whose bottom (centre
+// cell at the sensor's height ends the ray (nothing behind a trunk is claimed, or with
+// level_behind_occluders only the pose's level), and a column crossed by any ended ray is not
+// claimed by that pose at all. A robot whose bottom (centre
 // - clearance_m, the robot radius) lies outside the span of any column its horizontal disc
 // of that radius touches reaches into space never swept
 // (FlightEnvelopeQuery treats it as obstacle): the body must not reach into a wall's column
@@ -81,6 +82,12 @@ struct SeenFloorConfig {
   // (forest seed 1, 466.9 s: claims at -0.68 m, 11 m from a pose at 0.75 m, and the robot
   // flew into the ground at 4.5 m/s).
   bool floor_at_lowest_surface = true;
+  // Behind an occupied cell at the sensor's height (a trunk, a wall: the ray ends there) the
+  // rest of the ray claims the pose's level, [z - clearance_m, z], instead of nothing: the
+  // robot may pass behind it at the height it looked from (the body's bottom no lower than
+  // the sensor's z - clearance_m), never lower. Off: nothing behind it is claimed by that pose.
+  // A column also crossed by a ray that saw its floor keeps the higher (the level's) floor.
+  bool level_behind_occluders = false;
   void validate() const;           // throws std::invalid_argument naming the field
 };
 
