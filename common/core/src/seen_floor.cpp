@@ -174,11 +174,12 @@ void SeenFloor::sweepOccluded(const Vec3& q, const OccupancyQuery& occ) {
         // as that beam can still descend: a cell at the sensor's height ends the ray (nothing
         // behind a trunk is claimed; with level_behind_occluders the pose's level), one up to
         // the beam raises the lowest beam to pass a cell over its top (as the inflation's
-        // cell), and behind any of them no claim goes under its top + occluder_margin_m. A roof is met only at the -7 deg beam's grazing incidence, a return
-        // per square metre or so that seldom makes a cell (2 hits occupy), its wall face at a
-        // steep one: the wall is in the map, the roof beyond it often is not (campus seed 1,
-        // 1364 s: claims from 141 s, 1.1 m over a roof edge at 9.0 m whose wall the map held to
-        // 8.9 m, reached 8.5 m over the roof; the map held none of it).
+        // cell), and behind any of them no claim goes under its top + occluder_margin_m. A roof
+        // is met only at the -7 deg beam's grazing incidence, a return per square metre or so
+        // that seldom makes a cell (2 hits occupy), its wall face at a steep one: the wall is in
+        // the map, the roof beyond it often is not (campus seed 1, 1364 s: claims from 141 s,
+        // 1.1 m over a roof edge at 9.0 m whose wall the map held to 8.9 m, reached 8.5 m over
+        // the roof; the map held none of it).
         const auto k_low = static_cast<std::int64_t>(std::floor((q.z() + h * t_low) / res));
         const auto k_deep = cfg_.floor_behind_occluders
                                 ? static_cast<std::int64_t>(std::floor((q.z() + h * t_low - (r - h) * slope_ - margin) / res))
