@@ -3,6 +3,8 @@
 //   slider_echo --domain 147 planning/status frontier/clusters diag/stats
 #include <CLI/CLI.hpp>
 
+#include <chrono>
+#include <cstdlib>
 #include <iostream>
 #include <set>
 
@@ -110,7 +112,23 @@ int main(int argc, char** argv) {
         std::cout << "odom t=" << sec(o.stamp_ns) << " p=" << o.pose_w.position.transpose() << " v=" << o.velocity_w.norm() << std::endl;
       }));
     for (const auto& w : want) std::cerr << "slider_echo: unknown topic '" << w << "' (ignored)" << std::endl;
-    for (;;) ex.spinOnce(DDS_MSECS(100));
+    // Silence is what a wrong domain or DDS profile looks like (a run's components use its
+    // CYCLONEDDS_URI; without it this process joins another transport): say so once.
+    const auto start = std::chrono::steady_clock::now();
+    bool told = false;
+    for (;;) {
+      ex.spinOnce(DDS_MSECS(100));
+      if (told || std::chrono::steady_clock::now() - start < std::chrono::seconds(5)) continue;
+      told = true;
+      std::uint64_t n = 0;
+      for (const auto& r : readers) n += r->received();
+      if (n == 0) {
+        const char* uri = std::getenv("CYCLONEDDS_URI");
+        std::cerr << "slider_echo: nothing received in 5 s on domain " << domain << " (CYCLONEDDS_URI="
+                  << (uri != nullptr ? uri : "unset") << "); use the run's domain and DDS profile, e.g. "
+                  << "CYCLONEDDS_URI=file://$PWD/config/dds/loopback.xml for launch_scripts/run_sim.sh" << std::endl;
+      }
+    }
   } catch (const std::exception& e) {
     std::cerr << "slider_echo: error: " << e.what() << std::endl;
     return 2;

@@ -201,5 +201,34 @@ TEST(GroundStationNode, AnEmptyNameInAbortOnLostIsRejected) {
   std::filesystem::remove_all(dir);
 }
 
+// slider_echo prints what it hears, and says once when it has heard nothing for 5 s: a wrong
+// domain or DDS profile (a run's CYCLONEDDS_URI) looks like silence otherwise.
+TEST(GroundStationNode, EchoPrintsWhatItHearsAndSaysWhenItHearsNothing) {
+  const std::uint32_t domain = randomDomain();
+  const std::string dir = tempDir("echo_test");
+  const std::string quiet_log = dir + "/quiet.log", echo_log = dir + "/echo.log";
+  const std::string complaint = "slider_echo: nothing received in 5 s on domain " + std::to_string(domain);
+  Process quiet = Process::spawn({"slider_echo", "--domain", std::to_string(domain), "planning/status"}, ddsEnv(domain), quiet_log);
+  EXPECT_TRUE(waitFor([&] { return readFile(quiet_log).find(complaint) != std::string::npos; }, 15s)) << readFile(quiet_log);
+  Bus bus(domain);
+  auto& status_w = bus.writer<topics::PlanningStatus>();
+  Process echo = Process::spawn({"slider_echo", "--domain", std::to_string(domain), "planning/status"}, ddsEnv(domain), echo_log);
+  core::PlannerStatus ps;
+  ps.state = core::PlannerState::kExploring;
+  ps.detail = "echo-test";
+  int spins = 0;
+  EXPECT_TRUE(bus.spinUntil(
+      [&] {
+        if (spins++ % 10 == 0) status_w.write(ps);
+        return readFile(echo_log).find("state=exploring") != std::string::npos &&
+               readFile(echo_log).find("detail='echo-test'") != std::string::npos;
+      },
+      15s))
+      << readFile(echo_log);
+  bus.spinFor(6s);  // past the 5 s: it heard something, so no complaint
+  EXPECT_EQ(readFile(echo_log).find("nothing received"), std::string::npos) << readFile(echo_log);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace slider::test
