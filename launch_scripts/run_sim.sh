@@ -14,7 +14,8 @@
 # or two apart between two runs on a loaded machine).
 #
 # --record DIR also runs slider_record (a lockstep participant: the simulator waits for it),
-# which writes DIR/scans.slscan, DIR/clusters.fcrec and DIR/map_odom.slmo for the component
+# which writes DIR/scans.slscan, DIR/clusters.fcrec, DIR/map_odom.slmo (and
+# DIR/planning_status.csv, what the planner decided at each replan) for the component
 # benchmarks (scripts/record_flights.sh). The binary: $SLIDER_RECORD_BIN, else
 # $SLIDER_BIN_DIR/slider_record.
 #

@@ -5,7 +5,7 @@
 #   scripts/record_flights.sh [--worlds forest,garage,campus] [--seed N] [--time-limit S]
 #                             [--out DIR] [--camera] [-- extra run_sim.sh options]
 #
-# Output (not in git, large): DIR/<world>/{scans.slscan,clusters.fcrec,map_odom.slmo,flight.txt}
+# Output (not in git, large): DIR/<world>/{scans.slscan,clusters.fcrec,map_odom.slmo,planning_status.csv,flight.txt}
 # and the run itself in DIR/<world>/run/ (report, logs). DIR defaults to bench_results/flights.
 # Defaults: seed 1, 120 s of sim time, no camera (the benches need no images).
 # slider_record: $SLIDER_RECORD_BIN, else $SLIDER_BIN_DIR/slider_record (build/release/bin).

@@ -1,10 +1,11 @@
-// slider_record as a real process on a private DDS domain: fed odom, map/update, lidar/points
-// and frontier/clusters samples, stopped by a mission END, its three files must hold exactly
-// what was published (read back with the benches' readers); a bad output path must end it at
+// slider_record as a real process on a private DDS domain: fed odom, map/update, lidar/points,
+// frontier/clusters and planning/status samples, stopped by a mission END, its four files must
+// hold exactly what was published (read back with the benches' readers); a bad output path must end it at
 // start with one line and exit code 2.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 #include <variant>
 
 #include "bus.h"
@@ -53,6 +54,7 @@ TEST(RecordNode, WritesWhatWasPublishedAndStopsOnMissionEnd) {
   auto& scan_w = bus.writer<topics::LidarPoints>();
   auto& fc_w = bus.writer<topics::FrontierClusters>();
   auto& cmd_w = bus.writer<topics::MissionCommands>();
+  auto& status_w = bus.writer<topics::PlanningStatus>();
   auto& stats = bus.collect<topics::DiagStats>();
   const std::string dir = tempDir("record_node_test");
   const std::string out = dir + "/flight";
@@ -94,6 +96,25 @@ TEST(RecordNode, WritesWhatWasPublishedAndStopsOnMissionEnd) {
   d2.removed = {5};
   d2.total_clusters = 1;
   fc_w.write(d2);
+  core::PlannerStatus st;
+  st.stamp_ns = 300'000'000;
+  st.state = core::PlannerState::kExploring;
+  st.has_goal = true;
+  st.goal_w = core::Vec3(7.25, -2.5, 1.75);
+  st.goal_yaw_rad = 0.5;
+  st.goal_cluster_id = 42;
+  st.tour = {42, 43, 44};
+  st.remaining_frontier_clusters = 17;
+  st.replans = 3;
+  st.failed_replans = 1;
+  st.detail = "tour: new goal, \"quoted\"";
+  status_w.write(st);
+  bus.spinFor(50ms);
+  st.stamp_ns = 400'000'000;
+  st.state = core::PlannerState::kStuck;
+  st.has_goal = false;
+  st.detail = "no_guide_path";
+  status_w.write(st);
   bus.spinFor(500ms);
 
   core::MissionCommand end;
@@ -141,6 +162,19 @@ TEST(RecordNode, WritesWhatWasPublishedAndStopsOnMissionEnd) {
   EXPECT_TRUE(fcs.steps[1].delta == d2);
   EXPECT_EQ(fcs.steps[1].delta.removed, (std::vector<std::uint32_t>{5}));
   EXPECT_NEAR((fcs.steps[1].robot_w - core::Vec3(3.0, 2.0, 1.5)).norm(), 0.0, 1e-9);
+
+  // planning_status.csv: the header and both statuses, the quote in the detail doubled.
+  std::istringstream csv(readFile(out + "/planning_status.csv"));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(csv, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 3u) << readFile(out + "/planning_status.csv");
+  EXPECT_EQ(lines[0].rfind("stamp_s,seq,state,has_goal,goal_x_m,goal_y_m,goal_z_m,", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[1].substr(0, 4), "0.3,");
+  EXPECT_NE(lines[1].find(",exploring,1,7.25,-2.5,1.75,0.5,42,3,17,3,1,\"tour: new goal, \"\"quoted\"\"\""), std::string::npos)
+      << lines[1];
+  EXPECT_EQ(lines[2].substr(0, 4), "0.4,");
+  EXPECT_NE(lines[2].find(",stuck,0,"), std::string::npos) << lines[2];
+  EXPECT_NE(lines[2].find(",\"no_guide_path\""), std::string::npos) << lines[2];
 }
 
 TEST(RecordNode, BadOutputPathExitsTwoWithOneLine) {

@@ -17,17 +17,6 @@ using namespace slider;
 namespace t = slider::msg::topics;
 
 namespace {
-const char* plannerState(core::PlannerState s) {
-  switch (s) {
-    case core::PlannerState::kIdle: return "idle";
-    case core::PlannerState::kExploring: return "exploring";
-    case core::PlannerState::kStuck: return "stuck";
-    case core::PlannerState::kFinished: return "finished";
-    case core::PlannerState::kReturning: return "returning";
-    case core::PlannerState::kPaused: return "paused";
-  }
-  return "?";
-}
 double sec(core::TimeNs t) { return core::toSec(t); }
 }  // namespace
 
@@ -51,7 +40,7 @@ int main(int argc, char** argv) {
     auto on = [&](const char* name) { return want.erase(name) > 0; };
     if (on(t::PlanningStatus::kName))
       add(std::make_shared<dds::Reader<t::PlanningStatus>>(p, [](core::PlannerStatus&& s) {
-        std::cout << "planning/status t=" << sec(s.stamp_ns) << " state=" << plannerState(s.state) << " goal=" << s.has_goal << " ("
+        std::cout << "planning/status t=" << sec(s.stamp_ns) << " state=" << core::plannerStateName(s.state) << " goal=" << s.has_goal << " ("
                   << s.goal_w.transpose() << ") tour=" << s.tour.size() << " fcs=" << s.remaining_frontier_clusters
                   << " replans=" << s.replans << " failed=" << s.failed_replans << " detail='" << s.detail << "'" << std::endl;
       }));

@@ -13,6 +13,10 @@
 //                   sample that arrives before the first delta becomes the first step;
 //                   steps before the first odometry wait for it and take its position)
 //   map_odom.slmo   map/update samples + every odom sample (components/topology/bench/map_odom_log.h)
+//   planning_status.csv  every planning/status sample, one row each (header: stamp_s, seq,
+//                   state, has_goal, goal x/y/z/yaw, goal VC id, tour length, frontier
+//                   clusters left, replans, failed replans, detail in double quotes): what
+//                   the planner decided at each replan, beside the flight
 // The planner bench rebuilds viewpoint/clusters and topology/graph by replaying
 // clusters.fcrec + map_odom.slmo through the viewpoint and topology cores, so they are not
 // recorded. Files are written as samples arrive; clusters.fcrec gets its closing 'end' line
@@ -25,6 +29,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -89,6 +94,42 @@ class DeltaRecordingStream {
   bool closed_ = false;
 };
 
+// planning/status rows as they arrive: one CSV line per sample, `detail` quoted (a double
+// quote in it doubled), so the file reads back with any CSV reader.
+class StatusCsv {
+ public:
+  explicit StatusCsv(const std::string& path) : path_(path), os_(path, std::ios::trunc) {
+    if (!os_) throw std::runtime_error("cannot open '" + path + "' for writing: " + std::strerror(errno));
+    os_ << "stamp_s,seq,state,has_goal,goal_x_m,goal_y_m,goal_z_m,goal_yaw_rad,goal_vc_id,tour_vcs,"
+           "frontier_clusters,replans,failed_replans,detail\n";
+    check();
+  }
+  void write(const core::PlannerStatus& s) {
+    std::string detail;
+    for (char c : s.detail) detail += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+    os_ << std::setprecision(10) << core::toSec(s.stamp_ns) << ',' << s.seq << ',' << core::plannerStateName(s.state) << ','
+        << (s.has_goal ? 1 : 0) << ',' << s.goal_w.x() << ',' << s.goal_w.y() << ',' << s.goal_w.z() << ',' << s.goal_yaw_rad
+        << ',' << s.goal_cluster_id << ',' << s.tour.size() << ',' << s.remaining_frontier_clusters << ',' << s.replans << ','
+        << s.failed_replans << ",\"" << detail << "\"\n";
+    check();
+    ++rows_;
+  }
+  void close() {
+    os_.flush();
+    check();
+    os_.close();
+  }
+  [[nodiscard]] std::uint64_t rows() const { return rows_; }
+
+ private:
+  void check() {
+    if (!os_) throw std::runtime_error("write failed on '" + path_ + "': " + std::strerror(errno));
+  }
+  std::string path_;
+  std::ofstream os_;
+  std::uint64_t rows_ = 0;
+};
+
 class Recorder {
  public:
   Recorder(node::Context& ctx, const std::string& dir, const std::string& scene, bool scans) : ctx_(ctx) {
@@ -99,6 +140,7 @@ class Recorder {
     if (scans) scans_.emplace((base / "scans.slscan").string());
     clusters_.emplace((base / "clusters.fcrec").string(), scene);
     map_odom_.emplace((base / "map_odom.slmo").string());
+    status_.emplace((base / "planning_status.csv").string());
 
     // Subscription order = delivery order for samples of equal stamp in lockstep: the odom of
     // a scan's stamp is seen before the scan.
@@ -133,6 +175,10 @@ class Recorder {
       d.full_state = true;
       appendStep(std::move(d));
       ctx_.stats().add("record.cluster_full_states");
+    });
+    ctx.subscribe<t::PlanningStatus>([this](core::PlannerStatus&& s) {
+      guard("planning_status.csv", [&] { status_->write(s); });
+      ctx_.stats().add("record.planning_status");
     });
     ctx.onShutdown([this] { finish(); });
   }
@@ -186,14 +232,17 @@ class Recorder {
     guard("clusters.fcrec", [&] { clusters_->close(); });
     guard("map_odom.slmo", [&] { map_odom_->close(); });
     if (scans_) guard("scans.slscan", [&] { scans_->close(); });
-    slider::log::info("recorded {} scans, {} cluster steps, {} map updates, {} odom samples", scans_ ? scans_->records() : 0,
-                    clusters_->steps(), map_odom_->mapRecords(), map_odom_->odomRecords());
+    guard("planning_status.csv", [&] { status_->close(); });
+    slider::log::info("recorded {} scans, {} cluster steps, {} map updates, {} odom samples, {} planner statuses",
+                      scans_ ? scans_->records() : 0, clusters_->steps(), map_odom_->mapRecords(), map_odom_->odomRecords(),
+                      status_->rows());
   }
 
   node::Context& ctx_;
   std::optional<frontier::ScanLogWriter> scans_;
   std::optional<DeltaRecordingStream> clusters_;
   std::optional<bench::MapOdomLogWriter> map_odom_;
+  std::optional<StatusCsv> status_;
   std::optional<core::Odometry> odom_;
   std::vector<viewpoint::RecordedStep> waiting_;
   std::uint64_t version_ = 0;
@@ -204,7 +253,7 @@ class Recorder {
 
 int main(int argc, char** argv) {
   node::takeStopSignals();
-  CLI::App app{"slider_record: records lidar/points, odom, map/update and frontier/clusters for the benchmarks"};
+  CLI::App app{"slider_record: records lidar/points, odom, map/update, frontier/clusters and planning/status for the benchmarks"};
   node::NodeOptions o;
   o.name = "record";
   if (const char* d = std::getenv("SLIDER_DOMAIN")) o.domain = static_cast<std::uint32_t>(std::strtoul(d, nullptr, 10));

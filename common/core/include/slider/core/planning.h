@@ -17,6 +17,19 @@ enum class PlannerState : std::uint8_t {
   kPaused = 5,
 };
 
+// Lower-case name of a state ("exploring"), "?" for a value outside the enum.
+constexpr const char* plannerStateName(PlannerState s) {
+  switch (s) {
+    case PlannerState::kIdle: return "idle";
+    case PlannerState::kExploring: return "exploring";
+    case PlannerState::kStuck: return "stuck";
+    case PlannerState::kFinished: return "finished";
+    case PlannerState::kReturning: return "returning";
+    case PlannerState::kPaused: return "paused";
+  }
+  return "?";
+}
+
 struct PlannerStatus {
   TimeNs stamp_ns = 0;
   std::uint32_t seq = 0;
