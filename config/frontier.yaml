@@ -13,5 +13,6 @@ frontier:
   recheck_radius_m: 12.0     # m, [0, 100]
   recheck_nearby_clusters: true
   lowest_view_height_m: 0.7  # m, [-1e4, 1e4]: = viewpoint.template.min_height_m; surfaces the LiDAR cannot observe well from there are the camera's alone
+  lidar_reach_m: 0.0         # m, [0, 100]: the distance the rule above counts on the LiDAR to observe a surface from (0 = lidar.good_range_m)
   full_state_period_s: 1.0   # s, [0.1, 600]
   max_pending_scans: 4       # [1, 100]

@@ -13,6 +13,11 @@ viewpoint:
 # a wall's or a car's foot is the camera's alone (components/frontier/README.md).
 frontier:
   lowest_view_height_m: 2.1
+# The viewpoints look at their surface from <= 4.4 m (viewpoint.template.distances_m): from
+# 2.1 m the LiDAR meets a surface there only above 2.1 - 4.4 sin 7 deg = 1.56 m, so a car's or
+# a wall's side below that is the camera's alone (a LiDAR frontier there drew the robot to
+# viewpoints it could not resolve from). Seeds 1 / 2, 1500 s: docs/results.md session 24.
+  lidar_reach_m: 4.4
 # Flight band (see config/planner.yaml; the never-deeper escape and the seen floor are on by default): garage seed 1 sank into
 # the unseen floor without the band; campus seed 1 had 8 collisions in 120 s without both and
 # none in 200 s with them.

@@ -47,6 +47,7 @@ inline void readDetectorConfig(const config::Section& c, FrontierConfig& cfg) {
   c.get("recheck_radius_m", cfg.recheck_radius_m, {0.0, 100.0}, "m");
   c.get("recheck_nearby_clusters", cfg.recheck_nearby_clusters);
   c.get("lowest_view_height_m", cfg.lowest_view_height_m, {-1e4, 1e4}, "m");
+  c.get("lidar_reach_m", cfg.lidar_reach_m, {0.0, 100.0}, "m");
 }
 
 }  // namespace slider::frontier

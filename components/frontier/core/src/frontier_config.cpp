@@ -49,6 +49,7 @@ void FrontierConfig::validate() const {
   range(occlusion_backoff_m, 0.0, 2.0, "occlusion_backoff_m");
   range(recheck_radius_m, 0.0, 100.0, "recheck_radius_m");
   require(finite(lowest_view_height_m), "lowest_view_height_m", "must be finite");
+  range(lidar_reach_m, 0.0, 100.0, "lidar_reach_m");
   range(cluster_lambda1, 0.0, 100.0, "cluster_lambda1", true);
   range(cluster_lambda2, 0.0, 100.0, "cluster_lambda2");
   range(cluster_threshold, -100.0, 100.0, "cluster_threshold");

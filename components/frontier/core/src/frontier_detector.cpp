@@ -40,7 +40,8 @@ FrontierDetector::FrontierDetector(const FrontierConfig& config)
       camera_model_(config.camera, config.camera_max_incidence_deg),
       hist_(config.history_min_dist_m, config.history_min_angle_deg) {
   const double down = std::max(0.0, std::sin(-cfg_.lidar.min_elevation_deg * M_PI / 180.0));
-  lidar_floor_z_m_ = cfg_.lowest_view_height_m + cfg_.lidar_in_body.position.z() - cfg_.lidar.good_range_m * down;
+  const double reach = cfg_.lidar_reach_m > 0.0 ? cfg_.lidar_reach_m : cfg_.lidar.good_range_m;
+  lidar_floor_z_m_ = cfg_.lowest_view_height_m + cfg_.lidar_in_body.position.z() - reach * down;
   const double nr = cfg_.cluster_neighbor_radius_m;
   const int k = static_cast<int>(std::ceil(nr / spec_.size_m));
   for (int dx = -k; dx <= k; ++dx)

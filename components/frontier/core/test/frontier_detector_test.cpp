@@ -412,6 +412,35 @@ TEST(FrontierDetector, AWallFootTheLidarCannotReachFromTheViewpointsIsTheCameras
   EXPECT_THROW(FrontierDetector{bad}, std::invalid_argument);
 }
 
+// lidar_reach_m: the LiDAR counted on from 6 m instead of its 12 m good range, so from 2.5 m
+// every surface under 2.5 - 6 sin 7 deg = 1.77 m is the camera's: the same voxels as the
+// default's LiDAR frontiers there, now camera frontiers; above it the LiDAR tier as before.
+TEST(FrontierDetector, TheLidarReachSetsWhereTheCamerasTierBegins) {
+  WallScene s(14.0);
+  const double floor_z = 2.5 - 6.0 * std::sin(7.0 * M_PI / 180.0);
+  FrontierConfig reach;
+  reach.lowest_view_height_m = 2.5;
+  reach.lidar_reach_m = 6.0;
+  FrontierDetector def(FrontierConfig{}), near(reach);
+  for (auto* det : {&def, &near}) det->processScan(generateScan(s.world, high(1.4, 1.5), ScanPattern{}), s.world);
+  auto count = [&](const FrontierDetector& det, core::FrontierType t, bool below) {
+    std::size_t n = 0;
+    const VoxelGridSpec spec{det.config().voxel_size_m};
+    for (const auto& [k, ty] : clusterVoxels(det)) n += ty == t && (spec.center(VoxelGridSpec::unpack(k)).z() < floor_z) == below;
+    return n;
+  };
+  const std::size_t low = count(def, core::FrontierType::kLidar, true);
+  EXPECT_GT(low, 100u) << "the far view leaves the wall under 1.77 m LiDAR-poor";
+  EXPECT_EQ(count(near, core::FrontierType::kLidar, true), 0u);
+  EXPECT_EQ(count(near, core::FrontierType::kCamera, true), low);
+  const auto above = static_cast<double>(count(def, core::FrontierType::kLidar, false));
+  EXPECT_GT(above, 30.0);
+  EXPECT_NEAR(static_cast<double>(count(near, core::FrontierType::kLidar, false)), above, 0.1 * above);
+  FrontierConfig bad;
+  bad.lidar_reach_m = -1.0;
+  EXPECT_THROW(FrontierDetector{bad}, std::invalid_argument);
+}
+
 // The sliding map often holds no cell of a low surface the LiDAR met only a few times from far
 // (2 hits per cell to occupy): the camera's re-check still sees it when its line is free in the
 // map, and does not when the map blocks that line.

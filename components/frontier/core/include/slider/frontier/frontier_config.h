@@ -84,6 +84,12 @@ struct FrontierConfig {
   // camera-good: none). The default, the viewpoints' default 0.7 m, leaves every surface above
   // -0.76 m to the LiDAR: the forest is unchanged.
   double lowest_view_height_m = 0.7;     // m, finite
+  // How far from a surface the LiDAR is counted on to observe it in the rule above (the
+  // "good_range_m" of the formula); 0 = lidar.good_range_m. The viewpoints put the robot
+  // within the camera's template distances of their surface (<= 4.4 m), and a pass at 12 m
+  // with a free grazing line to a low surface is rare among parked cars: the garage sets 4.4,
+  // so from its 2.1 m a surface under 1.56 m is the camera's alone.
+  double lidar_reach_m = 0.0;            // m, [0, 100]
 
   // ClusterFrt: region growing over frontier voxels with the normal-aware metric
   //   d = lambda1 * |p_i - p_j| - lambda2 * n_i . n_j   (accept the neighbour if d <= threshold)
