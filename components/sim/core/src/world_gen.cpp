@@ -157,7 +157,12 @@ World makeGarage(std::uint64_t seed, double density, double res) {
   const int rooms = static_cast<int>(14 * density);
   for (int r = 0, tries = 0; r < rooms && tries < 500; ++tries) {
     const int i = rng.uniformInt(0, ncx - 1), j = rng.uniformInt(0, ncy - 2);
-    if (at(i, j) != 0) continue;
+    // No room in the three cells beside the start cell either: two rooms there, their walls
+    // 0.8 m inside the cell and the pillars on the lines between, leave gaps narrower than the
+    // robot, and seed 5 boxed the robot into the start's 8 x 8 m (all 16 targets were placed,
+    // and found in 8 s, there; test World.TheStartReachesMostOfEveryGarage). A draw there is
+    // drawn again, so a world whose rooms never fell there is the same as before.
+    if (at(i, j) != 0 || (i <= 1 && j <= 1)) continue;
     at(i, j) = 2;
     ++r;
     const double x0 = i * cell + 0.8, y0 = j * cell + 0.8, x1 = x0 + cell - 1.6, y1 = y0 + cell - 1.6;

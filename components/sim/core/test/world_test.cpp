@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "slider/sim/rng.h"
+#include "slider/sim/targets.h"
 #include "test_worlds.h"
 
 using namespace slider::sim;
@@ -197,4 +198,16 @@ TEST(World, ConfigValidationAndStart) {
   c.start_pose_w = Pose::fromYaw(Vec3(3, 33.5, 2.0), 0.5);
   const World w = makeWorld(c);
   EXPECT_TRUE(w.start_pose_w.position.isApprox(Vec3(3, 33.5, 2)));
+}
+
+// The start must not be boxed in: garage seed 5 once placed rooms in the cells beside the start
+// cell, whose walls and the pillars left gaps narrower than the robot, so the robot could reach
+// only the start's 8 x 8 m cell and all 16 targets were placed (and found, in 8 s) there.
+TEST(World, TheStartReachesMostOfEveryGarage) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const World w = makeGarage(seed);
+    const Reachability reach(w, 0.3, 0.5);
+    const double share = static_cast<double>(reach.reachableCount()) / static_cast<double>(reach.latticeSize());
+    EXPECT_GT(share, 0.5) << "garage seed " << seed << ": the start reaches only " << share << " of the flight volume";
+  }
 }
