@@ -24,9 +24,20 @@ class SimNode {
     {
       const auto t0 = Clock::now();
       sim_ = std::make_unique<Simulator>(cfg_);
-      log::info("world '{}' (seed {}) built in {:.2f} s: {} targets, {:.1f} MB", cfg_.world.kind, cfg_.world.seed,
-                      std::chrono::duration<double>(Clock::now() - t0).count(), sim_->targets().size(),
-                      static_cast<double>(sim_->memoryBytes()) / 1e6);
+      const Reachability& reach = sim_->reachability();
+      const double reachable = reach.latticeSize() > 0 ? 100.0 * static_cast<double>(reach.reachableCount()) /
+                                                               static_cast<double>(reach.latticeSize())
+                                                         : 0.0;
+      log::info("world '{}' (seed {}) built in {:.2f} s: {} targets, {:.1f} MB, {:.1f} % of the flight volume reachable from the start",
+                cfg_.world.kind, cfg_.world.seed, std::chrono::duration<double>(Clock::now() - t0).count(), sim_->targets().size(),
+                static_cast<double>(sim_->memoryBytes()) / 1e6, reachable);
+      // The targets are placed where the robot can reach: a start boxed in (a closed room, a
+      // start inside clutter) puts every target beside it (garage seed 5 before session 24: 0.2 %).
+      if (reachable < 10.0)
+        log::warn("world '{}' (seed {}): only {:.1f} % of the flight volume is reachable from the start ({:.2f}, {:.2f}, {:.2f}): "
+                  "the targets are all placed there",
+                  cfg_.world.kind, cfg_.world.seed, reachable, sim_->world().start_pose_w.position.x(),
+                  sim_->world().start_pose_w.position.y(), sim_->world().start_pose_w.position.z());
     }
     ctx.stats().setBytes("sim.world", sim_->memoryBytes());
 
