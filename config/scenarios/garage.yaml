@@ -16,7 +16,8 @@ frontier:
 # The viewpoints look at their surface from <= 4.4 m (viewpoint.template.distances_m): from
 # 2.1 m the LiDAR meets a surface there only above 2.1 - 4.4 sin 7 deg = 1.56 m, so a car's or
 # a wall's side below that is the camera's alone (a LiDAR frontier there drew the robot to
-# viewpoints it could not resolve from). Seeds 1 / 2, 1500 s: docs/results.md session 24.
+# viewpoints it could not resolve from). Seeds 1-5, 1500 s: coverage 41.2 +- 1.3 -> 46.4 +- 2.7 %,
+# targets 46 -> 52 of 80 (docs/results.md session 24).
   lidar_reach_m: 4.4
 # Flight band (see config/planner.yaml; the never-deeper escape and the seen floor are on by default): garage seed 1 sank into
 # the unseen floor without the band; campus seed 1 had 8 collisions in 120 s without both and
