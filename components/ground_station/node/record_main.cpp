@@ -47,20 +47,43 @@ namespace t = slider::msg::topics;
 
 namespace {
 
+// A text file written as samples arrive: every write is checked, and a failed one (full disk)
+// throws with the file's path.
+class TextOut {
+ public:
+  explicit TextOut(const std::string& path) : path_(path), os_(path, std::ios::trunc) {
+    if (!os_) throw std::runtime_error("cannot open '" + path + "' for writing: " + std::strerror(errno));
+  }
+  void write(const std::string& text) {
+    os_ << text;
+    check();
+  }
+  void close() {
+    os_.flush();
+    check();
+    os_.close();
+  }
+
+ private:
+  void check() {
+    if (!os_) throw std::runtime_error("write failed on '" + path_ + "': " + std::strerror(errno));
+  }
+  std::string path_;
+  std::ofstream os_;
+};
+
 // Appends DeltaRecording steps to a file as they arrive (the text format of
 // delta_recording.h: header once, the step lines, 'end' at close).
 class DeltaRecordingStream {
  public:
-  DeltaRecordingStream(const std::string& path, const std::string& scene) : path_(path), os_(path, std::ios::trunc) {
-    if (!os_) throw std::runtime_error("cannot open '" + path + "' for writing: " + std::strerror(errno));
+  DeltaRecordingStream(const std::string& path, const std::string& scene) : out_(path) {
     viewpoint::DeltaRecording header;
     header.scene = scene.empty() ? "unnamed" : scene;
     std::ostringstream ss;
     viewpoint::writeRecording(header, ss);
     std::string text = ss.str();
     text.erase(text.rfind("end\n"));  // header only; 'end' is written by close()
-    os_ << text << "# recorded by slider_record\n";
-    check();
+    out_.write(text + "# recorded by slider_record\n");
   }
   void append(const viewpoint::RecordedStep& step) {
     viewpoint::DeltaRecording one;
@@ -70,26 +93,19 @@ class DeltaRecordingStream {
     const std::string text = ss.str();
     const auto b = text.find("\nstep ");
     const auto e = text.rfind("end\n");
-    os_ << text.substr(b + 1, e - b - 1);
-    check();
+    out_.write(text.substr(b + 1, e - b - 1));
     ++steps_;
   }
   void close() {
     if (closed_) return;
     closed_ = true;
-    os_ << "end\n";
-    os_.flush();
-    check();
-    os_.close();
+    out_.write("end\n");
+    out_.close();
   }
   [[nodiscard]] std::uint64_t steps() const { return steps_; }
 
  private:
-  void check() {
-    if (!os_) throw std::runtime_error("write failed on '" + path_ + "': " + std::strerror(errno));
-  }
-  std::string path_;
-  std::ofstream os_;
+  TextOut out_;
   std::uint64_t steps_ = 0;
   bool closed_ = false;
 };
@@ -98,35 +114,26 @@ class DeltaRecordingStream {
 // quote in it doubled), so the file reads back with any CSV reader.
 class StatusCsv {
  public:
-  explicit StatusCsv(const std::string& path) : path_(path), os_(path, std::ios::trunc) {
-    if (!os_) throw std::runtime_error("cannot open '" + path + "' for writing: " + std::strerror(errno));
-    os_ << "stamp_s,seq,state,has_goal,goal_x_m,goal_y_m,goal_z_m,goal_yaw_rad,goal_vc_id,tour_vcs,"
-           "frontier_clusters,replans,failed_replans,detail\n";
-    check();
+  explicit StatusCsv(const std::string& path) : out_(path) {
+    out_.write("stamp_s,seq,state,has_goal,goal_x_m,goal_y_m,goal_z_m,goal_yaw_rad,goal_vc_id,tour_vcs,"
+               "frontier_clusters,replans,failed_replans,detail\n");
   }
   void write(const core::PlannerStatus& s) {
     std::string detail;
     for (char c : s.detail) detail += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
-    os_ << std::setprecision(10) << core::toSec(s.stamp_ns) << ',' << s.seq << ',' << core::plannerStateName(s.state) << ','
+    std::ostringstream row;
+    row << std::setprecision(10) << core::toSec(s.stamp_ns) << ',' << s.seq << ',' << core::plannerStateName(s.state) << ','
         << (s.has_goal ? 1 : 0) << ',' << s.goal_w.x() << ',' << s.goal_w.y() << ',' << s.goal_w.z() << ',' << s.goal_yaw_rad
         << ',' << s.goal_cluster_id << ',' << s.tour.size() << ',' << s.remaining_frontier_clusters << ',' << s.replans << ','
         << s.failed_replans << ",\"" << detail << "\"\n";
-    check();
+    out_.write(row.str());
     ++rows_;
   }
-  void close() {
-    os_.flush();
-    check();
-    os_.close();
-  }
+  void close() { out_.close(); }
   [[nodiscard]] std::uint64_t rows() const { return rows_; }
 
  private:
-  void check() {
-    if (!os_) throw std::runtime_error("write failed on '" + path_ + "': " + std::strerror(errno));
-  }
-  std::string path_;
-  std::ofstream os_;
+  TextOut out_;
   std::uint64_t rows_ = 0;
 };
 
