@@ -24,10 +24,7 @@ class SimNode {
     {
       const auto t0 = Clock::now();
       sim_ = std::make_unique<Simulator>(cfg_);
-      const Reachability& reach = sim_->reachability();
-      const double reachable = reach.latticeSize() > 0 ? 100.0 * static_cast<double>(reach.reachableCount()) /
-                                                               static_cast<double>(reach.latticeSize())
-                                                         : 0.0;
+      const double reachable = 100.0 * sim_->reachability().reachableShare();
       log::info("world '{}' (seed {}) built in {:.2f} s: {} targets, {:.1f} MB, {:.1f} % of the flight volume reachable from the start",
                 cfg_.world.kind, cfg_.world.seed, std::chrono::duration<double>(Clock::now() - t0).count(), sim_->targets().size(),
                 static_cast<double>(sim_->memoryBytes()) / 1e6, reachable);

@@ -206,8 +206,7 @@ TEST(World, ConfigValidationAndStart) {
 TEST(World, TheStartReachesMostOfEveryGarage) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const World w = makeGarage(seed);
-    const Reachability reach(w, 0.3, 0.5);
-    const double share = static_cast<double>(reach.reachableCount()) / static_cast<double>(reach.latticeSize());
+    const double share = Reachability(w, 0.3, 0.5).reachableShare();
     EXPECT_GT(share, 0.5) << "garage seed " << seed << ": the start reaches only " << share << " of the flight volume";
   }
 }

@@ -18,6 +18,10 @@ class Reachability {
   [[nodiscard]] bool reachable(const Vec3& p_w) const;   // nearest lattice point reachable
   [[nodiscard]] std::size_t reachableCount() const { return reachable_count_; }
   [[nodiscard]] std::size_t latticeSize() const { return flags_.size(); }
+  // Reachable share of the lattice (the flight volume), [0, 1]; 0 for an empty lattice.
+  [[nodiscard]] double reachableShare() const {
+    return flags_.empty() ? 0.0 : static_cast<double>(reachable_count_) / static_cast<double>(flags_.size());
+  }
   [[nodiscard]] double step() const { return step_; }
   [[nodiscard]] std::size_t memoryBytes() const { return flags_.capacity(); }
 
